@@ -77,7 +77,7 @@ def tiny_sweep(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, object]:
 
 def test_plan_expands_controllers_grid_and_random_draws() -> None:
     """Controllers × grid × draws, aliases resolved, draws in range, shared by every grid point, ids stable."""
-    data = {"controllers": ["zmp", "integrated"], "duration": 1.0, "push": {"peak_n": 100, "duration_s": 0.1},
+    data = {"controllers": ["zmp", "integrated"], "duration": 1.0, "push": {"peak_n": 100, "duration_s": 0.1, "at_s": 0.5},
             "grid": {"peak": [50, 100], "direction": [0, 90]},
             "random": {"draws": 3, "seed": 4, "parameters": {"mismatch.mass_scale": {"lo": 0.8, "hi": 1.2},
                                                              "push.body": ["neck", "pelvis"],

@@ -3,21 +3,59 @@
 A scenario is one simulated run: the robot, the controller, the timing and
 the disturbances. It comes from a YAML file, command-line flags, or both
 (flags override the file). Every error names the field and what it accepts,
-on one line: :func:`one_line_error`.
+on one line: :func:`one_line_error`. Numbers are :data:`Real` (finite, and
+never a bool: ``duration_s: true`` is refused) or :data:`Whole`; ranges that
+depend on each other (a push inside the run, a run of at least one control
+period) are checked with the fields they join and named by field.
 """
 
 from __future__ import annotations
 
 import math
+import typing
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (AllowInfNan, BaseModel, BeforeValidator, ConfigDict, Field, Strict, ValidationError, field_validator,
+                      model_validator)
+
+from poise.errors import ConfigError, clip, quote
+from poise.yaml_file import read_yaml
+
+
+
+def _number_from_text(kind: type) -> BeforeValidator:
+    """Text that spells a number (a flag's ``180``) as that number; any other value left as it is."""
+
+    def convert(value: object) -> object:
+        if isinstance(value, str):
+            try:
+                return kind(value)
+            except ValueError:
+                pass  # not a number: the strict type refuses it with its own message
+        return value
+
+    return BeforeValidator(convert)
+
+
+#: A finite real number: an int, a float or text spelling one; never a bool, NaN or an infinity.
+Real = Annotated[float, Strict(), AllowInfNan(False), _number_from_text(float)]
+#: A whole number: an int or text spelling one; never a bool or a float.
+Whole = Annotated[int, Strict(), _number_from_text(int)]
+#: Largest seed: what an SQLite INTEGER column (the sweep's ``seed``) holds.
+MAX_SEED = 2**63 - 1
 
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class FieldProblem(ValueError):
+    """A model validator's complaint about one of its fields (``field``: a dotted path inside the model)."""
+
+    def __init__(self, field: str, message: str) -> None:
+        super().__init__(message)
+        self.field = field
 
 
 class PushConfig(_Strict):
@@ -31,14 +69,15 @@ class PushConfig(_Strict):
     seconds from the onset and f as a fraction of ``peak_n`` (zero outside).
     """
 
-    peak_n: float = Field(gt=0, le=5000, description="peak force (N)")
-    duration_s: float = Field(gt=0, le=60, description="how long the force acts (s)")
+    peak_n: Real = Field(gt=0, le=5000, description="peak force (N)")
+    duration_s: Real = Field(gt=0, le=60, description="how long the force acts (s)")
     shape: Literal["half-sine", "constant", "profile"] = "half-sine"
-    body: str | None = Field(default=None, description="push point or body name (default: the robot's, e.g. the neck)")
-    at_s: float = Field(default=1.0, ge=0, description="onset time (s)")
-    direction_deg: float = Field(default=0.0, ge=-360, le=360)
-    ramp_s: float = Field(default=0.02, ge=0, description="ramp time of a constant push (s)")
-    profile: list[tuple[float, float]] | None = Field(
+    body: str | None = Field(default=None, min_length=1,
+                             description="push point or body name (default: the robot's, e.g. the neck)")
+    at_s: Real = Field(default=1.0, ge=0, description="onset time (s)")
+    direction_deg: Real = Field(default=0.0, ge=-360, le=360)
+    ramp_s: Real = Field(default=0.02, ge=0, description="ramp time of a constant push (s)")
+    profile: list[tuple[Real, Real]] | None = Field(
         default=None, description="[[τ (s from onset), fraction of peak_n], …] for shape 'profile'")
 
     @model_validator(mode="after")
@@ -73,19 +112,40 @@ class BallConfig(_Strict):
     It flies straight (no gravity on it) and reaches the aimed point at ``at_s``.
     """
 
-    mass_kg: float = Field(gt=0, le=100, description="ball mass (kg)")
-    speed_m_s: float = Field(gt=0, le=100, description="ball speed (m/s)")
-    at_s: float = Field(default=1.0, ge=0.1, description="impact time (s)")
-    direction_deg: float = Field(default=0.0, ge=-360, le=360, description="direction of the ball's velocity")
-    body: str | None = Field(default=None, description="aimed point or body (default: the robot's push point)")
-    radius_m: float = Field(default=0.06, gt=0.005, le=0.5, description="ball radius (m)")
+    mass_kg: Real = Field(gt=0, le=100, description="ball mass (kg)")
+    speed_m_s: Real = Field(gt=0, le=100, description="ball speed (m/s)")
+    at_s: Real = Field(default=1.0, ge=0.1, description="impact time (s)")
+    direction_deg: Real = Field(default=0.0, ge=-360, le=360, description="direction of the ball's velocity")
+    body: str | None = Field(default=None, min_length=1,
+                             description="aimed point or body (default: the robot's push point)")
+    radius_m: Real = Field(default=0.06, gt=0.005, le=0.5, description="ball radius (m)")
 
 
-def _registered(name: str, registry: dict, what: str) -> str:
-    """``name`` if the registry has it; else a ValueError listing what it has."""
+def _registry(what: Literal["robot", "controller"]) -> dict:
+    """The registered robots or controllers, by name."""
+    if what == "robot":
+        from poise.robot.registry import ROBOTS
+
+        return ROBOTS
+    from poise.control.registry import CONTROLLERS
+
+    return CONTROLLERS
+
+
+def _registered(name: str, what: Literal["robot", "controller"]) -> str:
+    """``name`` if a robot (controller) of that name is registered; else a ValueError listing them."""
+    registry = _registry(what)
     if name not in registry:
-        raise ValueError(f"unknown {what} '{name}'; available: {', '.join(registry)}")
+        raise ValueError(f"unknown {what} {quote(name)}; available: {', '.join(registry)}")
     return name
+
+
+def registered_name(name: str, what: Literal["robot", "controller"], flag: str) -> str:
+    """``name`` if registered; else a one-line :class:`ConfigError` naming ``flag`` (``--robot``)."""
+    try:
+        return _registered(name, what)
+    except ValueError as error:
+        raise ConfigError(f"{flag}: {error}") from None
 
 
 class SensorFaultConfig(_Strict):
@@ -98,9 +158,9 @@ class SensorFaultConfig(_Strict):
     reading: Literal["joint_positions_rad", "joint_velocities_rad_s", "imu_quat", "imu_gyro_rad_s",
                      "imu_acc_m_s2", "foot_forces_n", "foot_torques_nm"] = "imu_gyro_rad_s"
     kind: Literal["nan", "spike"] = "nan"
-    at_s: float = Field(default=1.0, ge=0)
-    duration_s: float = Field(default=0.05, gt=0, le=60)
-    magnitude: float = Field(default=1.0, description="added by a spike, in the reading's unit")
+    at_s: Real = Field(default=1.0, ge=0)
+    duration_s: Real = Field(default=0.05, gt=0, le=60)
+    magnitude: Real = Field(default=1.0, description="added by a spike, in the reading's unit")
 
 
 class MismatchConfig(_Strict):
@@ -113,22 +173,22 @@ class MismatchConfig(_Strict):
     ``stiffness_scale`` the joint servos' stiffness and damping.
     """
 
-    mass_scale: float = Field(default=1.0, ge=0.3, le=3.0)
-    com_height_scale: float = Field(default=1.0, ge=0.5, le=1.5)
-    friction_scale: float = Field(default=1.0, ge=0.05, le=5.0)
-    stiffness_scale: float = Field(default=1.0, ge=0.2, le=10.0)
+    mass_scale: Real = Field(default=1.0, ge=0.3, le=3.0)
+    com_height_scale: Real = Field(default=1.0, ge=0.5, le=1.5)
+    friction_scale: Real = Field(default=1.0, ge=0.05, le=5.0)
+    stiffness_scale: Real = Field(default=1.0, ge=0.2, le=10.0)
 
 
 class SensorNoiseConfig(_Strict):
     """Gaussian noise (standard deviations) on every sample, and a delay, of the readings."""
 
-    encoder_rad: float = Field(default=0.0, ge=0, le=0.1)
-    encoder_velocity_rad_s: float = Field(default=0.0, ge=0, le=5.0)
-    imu_angle_rad: float = Field(default=0.0, ge=0, le=0.1, description="orientation error per axis")
-    gyro_rad_s: float = Field(default=0.0, ge=0, le=1.0)
-    force_n: float = Field(default=0.0, ge=0, le=50.0)
-    torque_nm: float = Field(default=0.0, ge=0, le=5.0)
-    delay_s: float = Field(default=0.0, ge=0, le=0.1, description="every reading arrives this late (s)")
+    encoder_rad: Real = Field(default=0.0, ge=0, le=0.1)
+    encoder_velocity_rad_s: Real = Field(default=0.0, ge=0, le=5.0)
+    imu_angle_rad: Real = Field(default=0.0, ge=0, le=0.1, description="orientation error per axis")
+    gyro_rad_s: Real = Field(default=0.0, ge=0, le=1.0)
+    force_n: Real = Field(default=0.0, ge=0, le=50.0)
+    torque_nm: Real = Field(default=0.0, ge=0, le=5.0)
+    delay_s: Real = Field(default=0.0, ge=0, le=0.1, description="every reading arrives this late (s)")
 
 
 class Scenario(_Strict):
@@ -138,39 +198,49 @@ class Scenario(_Strict):
     description: str = ""
     robot: str = "coman"
     controller: str = "open-loop"
-    duration_s: float = Field(default=5.0, gt=0, le=600, description="simulated time (s)")
-    physics_dt_s: float = Field(default=0.001, gt=0, le=0.005, description="physics time step (s)")
-    control_dt_s: float = Field(default=0.005, gt=0, le=0.05, description="control period (s)")
+    duration_s: Real = Field(default=5.0, gt=0, le=600, description="simulated time (s)")
+    physics_dt_s: Real = Field(default=0.001, gt=0, le=0.005, description="physics time step (s)")
+    control_dt_s: Real = Field(default=0.005, gt=0, le=0.05, description="control period (s)")
     push: PushConfig | None = None
     ball: BallConfig | None = None
     sensor_fault: SensorFaultConfig | None = None
-    robust_strength: float | None = Field(default=None, ge=0.0, le=1.0,
+    robust_strength: Real | None = Field(default=None, ge=0.0, le=1.0,
                                           description="override of the EPSAC controllers' SVD-extension strength")
     mismatch: MismatchConfig = Field(default_factory=MismatchConfig)
     sensors: SensorNoiseConfig = Field(default_factory=SensorNoiseConfig)
-    seed: int = Field(default=0, ge=0)
+    seed: Whole = Field(default=0, ge=0, le=MAX_SEED)
 
     @field_validator("robot")
     @classmethod
     def _known_robot(cls, name: str) -> str:
-        from poise.robot.registry import ROBOTS
-
-        return _registered(name, ROBOTS, "robot")
+        return _registered(name, "robot")
 
     @field_validator("controller")
     @classmethod
     def _known_controller(cls, name: str) -> str:
-        from poise.control.registry import CONTROLLERS
-
-        return _registered(name, CONTROLLERS, "controller")
+        return _registered(name, "controller")
 
     @model_validator(mode="after")
     def _periods(self) -> "Scenario":
         ratio = self.control_dt_s / self.physics_dt_s
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-            raise ValueError(
-                f"control_dt_s ({self.control_dt_s}) must be a whole multiple of physics_dt_s ({self.physics_dt_s})"
+            raise FieldProblem(
+                "control_dt_s",
+                f"must be a whole multiple of physics_dt_s ({self.physics_dt_s:g} s) (got {self.control_dt_s:g})",
             )
+        if self.duration_s < self.control_dt_s * (1 - 1e-9):
+            raise FieldProblem("duration_s", f"must hold at least one control period: in [{self.control_dt_s:g}, 600] s"
+                                             f" with control_dt_s = {self.control_dt_s:g} s (got {self.duration_s:g})")
+        return self
+
+    @model_validator(mode="after")
+    def _disturbances_inside_the_run(self) -> "Scenario":
+        for name in ("push", "ball", "sensor_fault"):
+            section = getattr(self, name)
+            if section is not None and section.at_s >= self.duration_s:
+                low = _lower_bound(type(section), "at_s")
+                raise FieldProblem(f"{name}.at_s", f"must be before the run ends: in [{low:g}, {self.duration_s:g})"
+                                                   f" s with duration_s = {self.duration_s:g} s (got {section.at_s:g})")
         return self
 
     @property
@@ -194,39 +264,63 @@ class Scenario(_Strict):
         return min(onsets) if onsets else 0.0
 
 
-class ConfigError(ValueError):
-    """A configuration problem, already phrased as one line naming the field."""
+def _lower_bound(model: type[BaseModel], field: str) -> float:
+    """The ``ge`` bound of a model's field (0 if it has none)."""
+    return next((m.ge for m in model.model_fields[field].metadata if getattr(m, "ge", None) is not None), 0.0)
 
 
-def one_line_error(error: ValidationError, source: str) -> ConfigError:
-    """The first validation problem as ``source: field.path: message (got value)``."""
-    first = error.errors()[0]
-    field = ".".join(str(p) for p in first["loc"]) or "(top level)"
+def section_model(annotation: object) -> type[BaseModel] | None:
+    """The pydantic model of a section's annotation (``PushConfig | None`` → PushConfig), else None."""
+    candidates = typing.get_args(annotation) or (annotation,)
+    for candidate in candidates:
+        if isinstance(candidate, type) and issubclass(candidate, BaseModel):
+            return candidate
+    return None
+
+
+def _model_at(model: type[BaseModel] | None, loc: tuple[int | str, ...]) -> type[BaseModel] | None:
+    """The model that holds the field at ``loc`` (``("push", "duraton_s")`` → PushConfig)."""
+    for part in loc[:-1]:
+        if model is None:
+            return None
+        if isinstance(part, str):
+            info = model.model_fields.get(part)
+            model = section_model(info.annotation) if info is not None else None
+    return model
+
+
+def one_line_error(error: ValidationError, source: str, model: type[BaseModel] | None = None) -> ConfigError:
+    """The first validation problem as ``source: field.path: message (got value)``.
+
+    An unknown field is reported before anything else (a misspelt field also
+    leaves the right one missing: the typo is the news); with ``model`` given,
+    the message lists the fields it has. A value is quoted short (:func:`quote`).
+    """
+    first = min(error.errors(), key=lambda e: e["type"] != "extra_forbidden")
+    loc = tuple(first["loc"])
+    problem = first.get("ctx", {}).get("error")
+    path = [clip(str(p)) for p in loc] + ([problem.field] if isinstance(problem, FieldProblem) else [])
+    field = ".".join(path) or "(top level)"
     message = first["msg"].removeprefix("Value error, ")
-    if first["type"] == "extra_forbidden":
-        message = "unknown field"
     got = first.get("input")
-    got_text = "" if isinstance(got, dict) else f" (got {got!r})"
+    got_text = "" if isinstance(got, dict) or isinstance(problem, FieldProblem) else f" (got {quote(got)})"
+    if first["type"] == "extra_forbidden":
+        holder = _model_at(model, loc)
+        message = "unknown field" + (f"; fields here: {', '.join(holder.model_fields)}" if holder else "")
+        got_text = ""
+    elif got_text and quote(got) in message:
+        got_text = ""  # the message quotes the value already
     return ConfigError(f"{source}: {field}: {message}{got_text}")
 
 
 def load_yaml(path: Path) -> dict:
-    """Read a YAML mapping, with one-line errors for missing or malformed files."""
+    """Read a YAML mapping through :func:`poise.yaml_file.read_yaml`: its limits, one-line errors."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as error:
-        raise ConfigError(f"{path}: cannot read: {error.strerror}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise ConfigError(f"{path}: not valid YAML{where}") from None
+    data = read_yaml(path)
     if data is None:
         return {}
     if not isinstance(data, dict):
-        raise ConfigError(f"{path}: must be a mapping of scenario fields, not {type(data).__name__}")
+        raise ConfigError(f"{clip(str(path), 200)}: must be a mapping of scenario fields, not {type(data).__name__}")
     return data
 
 
@@ -235,7 +329,7 @@ def build_scenario(fields: dict, source: str) -> Scenario:
     try:
         return Scenario.model_validate(fields)
     except ValidationError as error:
-        raise one_line_error(error, source) from None
+        raise one_line_error(error, source, Scenario) from None
 
 
 def _parse_flag(text: str, flag: str, positional: tuple[str, ...], keys: dict[str, str]) -> dict:
@@ -243,14 +337,16 @@ def _parse_flag(text: str, flag: str, positional: tuple[str, ...], keys: dict[st
     parts = [p.strip() for p in text.split(",") if p.strip()]
     usage = f"{flag}: expected {','.join(p.upper() for p in positional)}[,{'][,'.join(k + '=…' for k in keys)}]"
     if len(parts) < len(positional) or any("=" in p for p in parts[: len(positional)]):
-        raise ConfigError(f"{usage}; got '{text}'")
+        raise ConfigError(f"{usage}; got {quote(text)}")
     fields: dict[str, object] = {}
     for name, value in zip(positional, parts):
         fields[name] = value
     for part in parts[len(positional) :]:
         key, sep, value = part.partition("=")
         if not sep or key not in keys:
-            raise ConfigError(f"{flag}: unknown option '{part}'; options: {', '.join(keys)}")
+            raise ConfigError(f"{flag}: unknown option {quote(part)}; options: {', '.join(keys)}")
+        if keys[key] in fields:
+            raise ConfigError(f"{flag}: option '{key}' given twice; give each of {', '.join(keys)} at most once")
         fields[keys[key]] = value
     return fields
 
@@ -273,4 +369,4 @@ def validate_section(model: type[BaseModel], fields: dict, source: str) -> BaseM
     try:
         return model.model_validate(fields)
     except ValidationError as error:
-        raise one_line_error(error, source) from None
+        raise one_line_error(error, source, model) from None

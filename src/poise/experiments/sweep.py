@@ -65,6 +65,7 @@ import sqlite3
 import sys
 import threading
 import time
+import types
 import typing
 import zlib
 from collections.abc import Iterable, Mapping, Sequence
@@ -77,12 +78,17 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from poise.config import (
+    MAX_SEED,
     ConfigError,
+    Real,
     Scenario,
+    Whole,
     build_scenario,
     load_yaml,
     one_line_error,
+    section_model,
 )
+from poise.errors import clip, quote
 
 #: The results database inside ``--out``.
 DB_NAME = "results.sqlite"
@@ -94,6 +100,9 @@ ALIASES = {"peak": "push.peak_n", "duration": "duration_s", "controller": "contr
 _COSMETIC = ("name", "description")
 #: Most tasks in flight at once, per worker thread (at least 64): bounds client and scheduler memory.
 _IN_FLIGHT_PER_THREAD = 8
+#: Most runs in one sweep (grid × draws), checked before the plan is expanded: 10⁶ runs of 5 s are
+#: about 1,400 CPU days, and validating them alone takes minutes.
+MAX_RUNS = 1_000_000
 #: How long to wait for a scheduler's first worker (s).
 _WORKER_WAIT_S = 60.0
 
@@ -112,21 +121,23 @@ class _Strict(BaseModel):
 class UniformDraw(_Strict):
     """A parameter drawn uniform in [lo, hi]."""
 
-    lo: float
-    hi: float
+    lo: Real
+    hi: Real
 
     @model_validator(mode="after")
     def _ordered(self) -> UniformDraw:
         if not self.lo <= self.hi:
             raise ValueError(f"lo ({self.lo:g}) must not exceed hi ({self.hi:g})")
+        if not math.isfinite(self.hi - self.lo):
+            raise ValueError(f"hi − lo must be a finite number (got lo = {self.lo:g}, hi = {self.hi:g})")
         return self
 
 
 class RandomSection(_Strict):
     """Monte Carlo draws: ``draws`` samples of ``parameters``, from ``seed``."""
 
-    draws: int = Field(ge=1, le=1_000_000, description="number of draws, combined with every grid point")
-    seed: int = Field(default=0, ge=0, description="seed of the draws")
+    draws: Whole = Field(ge=1, le=MAX_RUNS, description="number of draws, combined with every grid point")
+    seed: Whole = Field(default=0, ge=0, le=MAX_SEED, description="seed of the draws")
     parameters: dict[str, Any] = Field(min_length=1, description="parameter → {lo, hi} or a list of choices")
 
 
@@ -142,22 +153,13 @@ class SweepFile(BaseModel):
     random: RandomSection | None = None
 
 
-def _section_model(annotation: object) -> type[BaseModel] | None:
-    """The pydantic model of a scenario section (``PushConfig | None`` → PushConfig), else None."""
-    candidates = typing.get_args(annotation) or (annotation,)
-    for candidate in candidates:
-        if isinstance(candidate, type) and issubclass(candidate, BaseModel):
-            return candidate
-    return None
-
-
 def _parameter_paths() -> dict[str, str]:
     """Every scenario parameter path (``push.peak_n``) → its column name (``push_peak_n``)."""
     paths: dict[str, str] = {}
     for name, info in Scenario.model_fields.items():
         if name in _COSMETIC:
             continue
-        section = _section_model(info.annotation)
+        section = section_model(info.annotation)
         if section is None:
             paths[name] = name
         else:
@@ -169,8 +171,8 @@ def _parameter_paths() -> dict[str, str]:
 
 #: Parameter path → column, for every scenario field (sections flattened).
 PARAMETER_COLUMNS = _parameter_paths()
-_SECTIONS = {name: _section_model(info.annotation) for name, info in Scenario.model_fields.items()
-             if _section_model(info.annotation) is not None}
+_SECTIONS = {name: section_model(info.annotation) for name, info in Scenario.model_fields.items()
+             if section_model(info.annotation) is not None}
 
 
 def _canonical_key(key: str, where: str, has_push: bool, has_ball: bool, source: str) -> str:
@@ -185,9 +187,9 @@ def _canonical_key(key: str, where: str, has_push: bool, has_ball: bool, source:
     head, _, tail = key.partition(".")
     if head in _SECTIONS and tail:
         fields = ", ".join(_SECTIONS[head].model_fields)
-        raise SweepError(f"{source}: {where}.{key}: unknown field of {head}; one of: {fields}")
+        raise SweepError(f"{source}: {where}.{clip(key)}: unknown field of {head}; one of: {fields}")
     raise SweepError(
-        f"{source}: {where}.{key}: unknown parameter; use a scenario field ({', '.join(p for p in PARAMETER_COLUMNS if '.' not in p)}),"
+        f"{source}: {where}.{clip(key)}: unknown parameter; use a scenario field ({', '.join(p for p in PARAMETER_COLUMNS if '.' not in p)}),"
         f" a section field such as push.peak_n, ball.mass_kg, mismatch.mass_scale, sensors.delay_s"
         f" (sections: {', '.join(_SECTIONS)}), or an alias ({', '.join([*ALIASES, 'direction'])})"
     )
@@ -205,11 +207,23 @@ def _set_path(fields: dict, path: str, value: object) -> None:
     fields[head] = section
 
 
-def _integer_field(path: str) -> bool:
-    """Whether a scenario path holds an integer (drawn as whole numbers)."""
+def _plain_types(annotation: object) -> set[object]:
+    """The types a field's annotation allows, without ``Annotated`` (``Real | None`` → {float, NoneType})."""
+    union = typing.get_origin(annotation) in (typing.Union, types.UnionType)
+    return {typing.get_args(a)[0] if typing.get_origin(a) is typing.Annotated else a
+            for a in (typing.get_args(annotation) if union else (annotation,))}
+
+
+def _field_types(path: str) -> set[object]:
+    """The types the scenario field at ``path`` (``push.peak_n``) allows."""
     head, _, tail = path.partition(".")
     info = _SECTIONS[head].model_fields[tail] if tail else Scenario.model_fields[head]
-    return info.annotation is int
+    return _plain_types(info.annotation)
+
+
+def _integer_field(path: str) -> bool:
+    """Whether a scenario path holds an integer (drawn as whole numbers)."""
+    return int in _field_types(path)
 
 
 # --------------------------------------------------------------------------- the plan
@@ -265,7 +279,7 @@ def _random_spec(spec: object, where: str) -> UniformDraw | list[Any]:
             return UniformDraw.model_validate(spec)
         except ValidationError as error:
             raise SweepError(str(one_line_error(error, where)).replace(": (top level)", "")) from None
-    raise SweepError(f"{where}: give {{lo: A, hi: B}} (uniform) or a list of values (got {spec!r})")
+    raise SweepError(f"{where}: give {{lo: A, hi: B}} (uniform) or a list of values (got {quote(spec)})")
 
 
 def _draw(rng_seed: int, path: str, spec: UniformDraw | list[Any], draws: int, where: str) -> list[object]:
@@ -278,6 +292,8 @@ def _draw(rng_seed: int, path: str, spec: UniformDraw | list[Any], draws: int, w
             lo, hi = math.ceil(spec.lo), math.floor(spec.hi)
             if lo > hi:
                 raise SweepError(f"{where}: no whole number in [{spec.lo:g}, {spec.hi:g}]")
+            if lo < -MAX_SEED - 1 or hi > MAX_SEED:
+                raise SweepError(f"{where}: whole numbers are drawn in [-2^63, 2^63 - 1] (got [{spec.lo:g}, {spec.hi:g}])")
             return [int(v) for v in rng.integers(lo, hi, size=draws, endpoint=True)]
         return [float(v) for v in rng.uniform(spec.lo, spec.hi, size=draws)]
     return [spec[int(i)] for i in rng.integers(0, len(spec), size=draws)]
@@ -313,7 +329,7 @@ def _label(run: PlannedRun) -> str:
 
 
 def _describe_run(index: int, parameters: Mapping[str, object]) -> str:
-    shown = ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v!r}" for k, v in parameters.items())
+    shown = ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={quote(v)}" for k, v in parameters.items())
     return f"run {index}" + (f" ({shown})" if shown else "")
 
 
@@ -326,7 +342,7 @@ def plan_sweep(data: Mapping[str, object], source: str = "sweep") -> SweepPlan:
     try:
         sweep = SweepFile.model_validate(dict(data))
     except ValidationError as error:
-        raise SweepError(str(one_line_error(error, source))) from None
+        raise SweepError(str(one_line_error(error, source, SweepFile))) from None
     fixed: dict[str, object] = dict(sweep.model_extra or {})
     if "duration" in fixed:
         if "duration_s" in fixed:
@@ -336,7 +352,7 @@ def plan_sweep(data: Mapping[str, object], source: str = "sweep") -> SweepPlan:
         raise SweepError(f"{source}: controllers: give controller or controllers, not both")
     for key in fixed:
         if key not in Scenario.model_fields:
-            raise SweepError(f"{source}: {key}: unknown field; sweep keys: name, description, controllers, grid, random;"
+            raise SweepError(f"{source}: {clip(str(key))}: unknown field; sweep keys: name, description, controllers, grid, random;"
                              f" scenario fields: {', '.join(Scenario.model_fields)}")
     swept = [*sweep.grid, *(sweep.random.parameters if sweep.random else ())]
     has_push = fixed.get("push") is not None or any(k.partition(".")[0] in ("push", "peak") for k in swept)
@@ -354,6 +370,11 @@ def plan_sweep(data: Mapping[str, object], source: str = "sweep") -> SweepPlan:
         if any(p == path for p, _ in axes):
             raise SweepError(f"{source}: grid.{key}: {path} appears twice in the grid")
         axes.append((path, list(values)))
+    planned = math.prod(len(values) for _, values in axes) * (sweep.random.draws if sweep.random else 1)
+    if planned > MAX_RUNS:
+        raise SweepError(f"{source}: grid: {' × '.join(str(len(v)) for _, v in axes) or '1'}"
+                         f"{f' × {sweep.random.draws} random draws' if sweep.random else ''} = {planned:,} runs;"
+                         f" a sweep holds at most {MAX_RUNS:,}")
     random_axes: list[tuple[str, list[object]]] = []
     if sweep.random is not None:
         for key, spec in sweep.random.parameters.items():
@@ -462,22 +483,16 @@ _TAIL_COLUMNS = {"poise_version": "TEXT", "wall_time_s": "REAL", "worker": "TEXT
                  "scenario_json": "TEXT"}
 
 
-def _sql_type(annotation: object) -> str:
-    args = typing.get_args(annotation) or (annotation,)
-    if int in args or bool in args:
+def _sql_type(allowed: set[object]) -> str:
+    if int in allowed or bool in allowed:
         return "INTEGER"
-    if float in args:
+    if float in allowed:
         return "REAL"
     return "TEXT"
 
 
 def _parameter_types() -> dict[str, str]:
-    types = {}
-    for path, column in PARAMETER_COLUMNS.items():
-        head, _, tail = path.partition(".")
-        info = _SECTIONS[head].model_fields[tail] if tail else Scenario.model_fields[head]
-        types[column] = _sql_type(info.annotation)
-    return types
+    return {column: _sql_type(_field_types(path)) for path, column in PARAMETER_COLUMNS.items()}
 
 
 def sql_name(name: str) -> str:
