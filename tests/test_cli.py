@@ -117,3 +117,116 @@ def test_run_video_renders_headless(tmp_path: Path) -> None:
     assert result.returncode == 0, result.stderr
     data = video.read_bytes()
     assert len(data) > 1000 and data[4:8] == b"ftyp"
+    assert result.stdout.splitlines()[-1] == f"wrote {video}"
+
+
+def poise_main(*argv: str) -> tuple[int, str]:
+    """`poise ARGV` in this process: its exit status and what it wrote on stderr."""
+    import contextlib
+    import io
+
+    from poise.cli import main
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        try:
+            status = main(list(argv))
+        except SystemExit as exit_:  # argparse's own errors
+            status = int(exit_.code or 0)
+    return status, err.getvalue()
+
+
+def assert_one_line_refusal(status: int, err: str, *expected: str) -> None:
+    """Exit status 2 and exactly one line on stderr, containing each of ``expected``."""
+    assert status == 2, err
+    assert len(err.splitlines()) == 1, err
+    for text in expected:
+        assert text in err, err
+
+
+@pytest.mark.parametrize(("args", "expected"), [
+    (("--push", "-180,0.1"), "--push: peak_n: Input should be greater than 0 (got -180.0)"),
+    (("--ball", "-2,5"), "--ball: mass_kg: Input should be greater than 0"),
+    (("--duration", "-1e-3"), "duration_s: Input should be greater than 0"),
+    (("--duration", "0.001"), "duration_s: must hold at least one control period: in [0.005, 600] s"),
+    (("--push", "50,0.1,at=3", "--duration", "2"), "push.at_s: must be before the run ends: in [0, 2) s"),
+    (("--ball", "1,3,at=2", "--duration", "2"), "ball.at_s: must be before the run ends: in [0.1, 2) s"),
+    (("--push", "50,0.1,body="), "--push: body: String should have at least 1 character"),
+    (("--ball", "1,3,body="), "--ball: body: String should have at least 1 character"),
+    (("--push", "50,0.1,at=nan"), "--push: at_s: Input should be a finite number"),
+    (("--push", "1e400,0.1"), "--push: peak_n: Input should be a finite number"),
+    (("--push", "true,0.1"), "--push: peak_n: Input should be a valid number"),
+    (("--out", ""), "--out: give a folder name"),
+    (("--video", "run.txt"), "--video: the file name must end in .mp4"),
+    (("--controller", "c" * 100_000), "unknown controller 'ccc"),
+])
+def test_run_flags_are_refused_in_validation(args: tuple[str, ...], expected: str, tmp_path: Path) -> None:
+    """Each bad flag: one line naming the field and the range, exit 2, before any simulation, nothing written."""
+    status, err = poise_main("run", *args, *(() if "--out" in args else ("--out", str(tmp_path / "out"))))
+    assert_one_line_refusal(status, err, expected)
+    assert len(err) < 400
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("command", [
+    ("run", "--duration", "600"),
+    ("demo",),
+    ("reproduce",),
+    ("capacity", "--directions", "1"),
+    ("sweep", "robustness"),
+])
+@pytest.mark.parametrize("where", ["a file", "under a file", "unwritable"])
+def test_output_paths_are_checked_before_any_work(command: tuple[str, ...], where: str, tmp_path: Path) -> None:
+    """--out naming a file, a folder under a file, or /proc: one line, exit 2, within seconds (nothing ran)."""
+    import time
+
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    out = {"a file": afile, "under a file": afile / "sub", "unwritable": Path("/proc/poise-out")}[where]
+    started = time.perf_counter()
+    status, err = poise_main(*command, "--out", str(out))
+    assert_one_line_refusal(status, err, "poise: error: --out: ")
+    assert time.perf_counter() - started < 10.0  # a 600 s run, the reproduction or a sweep take minutes
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"] and afile.read_text() == "x"
+
+
+def test_unwritable_video_is_refused_before_simulating_and_writes_no_out(tmp_path: Path) -> None:
+    """--video /proc/x.mp4 with --out DIR: one line, exit 2, DIR never created."""
+    status, err = poise_main("run", "--duration", "600", "--video", "/proc/x.mp4", "--out", str(tmp_path / "out"))
+    assert_one_line_refusal(status, err, "--video: cannot write in /proc")
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(("args", "expected"), [
+    (("--workers", "0"), "--workers: must be at least 1 (got 0)"),
+    (("--workers", "-2"), "--workers: must be at least 1 (got -2)"),
+    (("--body", ""), "--body: give a push point or body name"),
+    (("--robot", "asimo"), "--robot: unknown robot 'asimo'"),
+    (("--controller", "zmp,nope"), "--controller: unknown controller 'nope'"),
+])
+def test_capacity_flags_are_refused_before_any_run(args: tuple[str, ...], expected: str, tmp_path: Path) -> None:
+    """capacity's bad flags: one line naming the flag, exit 2, nothing written."""
+    status, err = poise_main("capacity", *args, "--directions", "1", "--out", str(tmp_path / "out"))
+    assert_one_line_refusal(status, err, expected)
+    assert not (tmp_path / "out").exists()
+
+
+def test_describe_quotes_a_long_robot_name_short() -> None:
+    """A 100 kB --robot is quoted in a few dozen characters."""
+    status, err = poise_main("describe", "--robot", "r" * 100_000)
+    assert_one_line_refusal(status, err, "--robot: unknown robot 'rrr")
+    assert len(err) < 300
+
+
+def test_a_closed_stdout_ends_quietly() -> None:
+    """`poise describe | head` with the reader gone: exit 141, no BrokenPipeError traceback, nothing on stderr."""
+    import os
+
+    read, write = os.pipe()
+    os.close(read)
+    try:
+        result = subprocess.run([sys.executable, "-m", "poise.cli", "describe"], stdout=write, stderr=subprocess.PIPE,
+                                text=True, timeout=120)
+    finally:
+        os.close(write)
+    assert result.returncode == 141 and result.stderr == ""

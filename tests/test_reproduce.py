@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from poise.config import ConfigError, build_scenario, load_yaml
-from poise.experiments.reproduce import FIGURES, PAPER_NUMBERS, SCENARIOS, scenario_file
+from poise.experiments.reproduce import FIGURES, PAPER_NUMBERS, SCENARIOS, plan, scenario_file
 
 SHIPPED = sorted(Path(str(SCENARIOS)).glob("*.yaml"))
 
@@ -47,6 +47,9 @@ def test_reproduce_quick_writes_everything(tmp_path: Path) -> None:
     result = subprocess.run([sys.executable, "-m", "poise.cli", "reproduce", "--quick", "--out", str(out)],
                             capture_output=True, text=True, timeout=900, env={"MUJOCO_GL": "egl", **__import__("os").environ})
     assert result.returncode == 0, result.stderr
+    progress = [line for line in result.stderr.splitlines() if line.startswith("reproduce: ")]
+    runs = len({s.model_dump_json() for _, _, s in plan(True)})
+    assert len(progress) == runs and progress[-1].startswith(f"reproduce: {runs}/{runs} tasks done")  # not a terminal
     report = (out / "report.html").read_text()
     assert report.startswith("<!doctype html>") and report.rstrip().endswith("</html>")
     assert "http://" not in report and "https://" not in report  # self-contained

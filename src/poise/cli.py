@@ -10,32 +10,78 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
+import time
 from collections.abc import Sequence
 from pathlib import Path
 
 from poise import __version__
+from poise.errors import MESSAGE_CHARS, clip
 
 EXIT_USAGE = 2
+#: Exit status when the reader of stdout went away (``poise describe | head``): 128 + SIGPIPE, as a shell reports it.
+EXIT_BROKEN_PIPE = 141
 
 
 class UsageError(Exception):
     """Bad input from the user: reported as one line, exit status 2."""
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors."""
+class OneLineParser(argparse.ArgumentParser):
+    """argparse with one-line errors, taking ``-180,0.1`` as a flag's value, not as an option.
+
+    argparse reads any word that begins with ``-`` as an option unless it is
+    a plain negative number; a value that begins with ``-`` and a digit
+    (``--push -180,0.1``, ``--duration -1e-3``) is a value here, for every
+    flag that takes one (poise has no option spelt with a digit).
+    """
+
+    def __init__(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        sys.stderr.write(f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+        sys.stderr.write(f"{self.prog}: error: {clip(message, MESSAGE_CHARS)} (see '{self.prog} --help')\n")
         raise SystemExit(EXIT_USAGE)
+
+
+class _Progress:
+    """Progress of a long command on stderr: a tqdm bar on a terminal, else a plain line per step done.
+
+    A log file or a CI job gets ``reproduce: 5/48 done (12 s)`` lines instead
+    of a bar's carriage returns.
+    """
+
+    def __init__(self, label: str, total: int, unit: str) -> None:
+        self.label, self.unit, self.started = label, unit, time.perf_counter()
+        self.bar = None
+        if sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit=unit, file=sys.stderr, leave=False)
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.bar is not None:
+            self.bar.total = total
+            self.bar.n = done
+            self.bar.refresh()
+        else:
+            sys.stderr.write(f"{self.label}: {done}/{total} {self.unit}s done ({time.perf_counter() - self.started:.0f} s)\n")
+            sys.stderr.flush()
+
+    def close(self) -> None:
+        """Remove the bar (plain lines stay)."""
+        if self.bar is not None:
+            self.bar.close()
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
     from poise.demo import plot_demo, run_demo, summary
+    from poise.io import check_output_dir
 
+    path = check_output_dir(args.out) / "demo.png"
     result = run_demo()
-    path = Path(args.out) / "demo.png"
     plot_demo(result, path)
     print(summary(result, path))
     return 0
@@ -74,30 +120,57 @@ def _describe_disturbance(scenario) -> str:  # type: ignore[no-untyped-def]
     return "; ".join(parts) or "no disturbance"
 
 
+def _require_video() -> None:
+    """A one-line UsageError unless the video extra is installed (checked before any work)."""
+    from poise.experiments.video import VideoUnavailable, require_video_extra
+
+    try:
+        require_video_extra()
+    except VideoUnavailable as error:
+        raise UsageError(f"--video: {error}") from None
+
+
+def _video_path(text: str | None) -> Path | None:
+    """``--video FILE``, checked before any work: a writable file name and the video extra installed."""
+    if text is None:
+        return None
+    from poise.experiments.video import VIDEO_SUFFIXES
+    from poise.io import check_output_file
+
+    path = check_output_file(text, "--video", VIDEO_SUFFIXES)
+    _require_video()
+    return path
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from poise.experiments.run import metrics_record, run_scenario, write_run
+    from poise.io import check_output_dir
 
     scenario = _scenario_from_args(args)
+    out = check_output_dir(args.out) if args.out is not None else None
+    video = _video_path(args.video)
     if args.view and not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
         raise UsageError("--view: no display here (DISPLAY is not set); use --video FILE.mp4 to render headless")
     progress = _progress_bar(scenario.duration_s) if sys.stderr.isatty() and not args.json else None
     outcome = run_scenario(scenario, progress)
     if progress is not None:
         progress.close()  # type: ignore[attr-defined]
-    if args.out is not None:
-        write_run(outcome, Path(args.out))
-    if args.video is not None:
+    if video is not None:  # before --out: a video that fails leaves no --out set behind
         from poise.experiments.video import VideoUnavailable, write_video
 
         try:
-            write_video(outcome.result, Path(args.video))
+            write_video(outcome.result, video)
         except VideoUnavailable as error:
             raise UsageError(f"--video: {error}") from None
+    if out is not None:
+        write_run(outcome, out)
     if args.view:
         _view(outcome)
     record = metrics_record(outcome)
     if args.json:
         print(json.dumps(record))
+        if video is not None:
+            sys.stderr.write(f"wrote {video}\n")  # stdout carries the JSON object alone
         return 0
     result, m = outcome.result, outcome.metrics
     status = f"FELL at {result.fall_time_s:.2f} s ({result.fall_reason})" if result.fell else "stayed up"
@@ -107,7 +180,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
           f"CoM deviation max {m['com_dev_max_m'] * 100:.1f} cm, settling {settle}, "
           f"final offset {m['com_final_offset_m'] * 1000:.1f} mm, ZMP margin min {m['zmp_margin_min_m'] * 1000:.1f} mm")
     print(f"  {m['qp_infeasible_samples']} infeasible QP samples, tick {m['tick_time_median_us']:.0f} µs median, "
-          f"{m['real_time_factor']:.1f}× real time" + (f"; wrote {args.out}" if args.out else ""))
+          f"{m['real_time_factor']:.1f}× real time" + (f"; wrote {out}" if out is not None else ""))
+    if video is not None:
+        print(f"wrote {video}")
     return 0
 
 
@@ -148,22 +223,21 @@ def _view(outcome) -> None:  # type: ignore[no-untyped-def]
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
     from poise.experiments.reproduce import clear_outputs, plan, run_all, write_outputs
+    from poise.io import check_output_dir
 
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers: must be at least 1 (got {args.workers})")
-    out = Path(args.out)
+    out = check_output_dir(args.out)
+    if args.video:
+        _require_video()
     clear_outputs(out)  # an interrupted run must not leave an old report looking current
     runs = len({s.model_dump_json() for _, _, s in plan(args.quick)})
-    with tqdm(total=runs, unit="run", file=sys.stderr, disable=not sys.stderr.isatty(), leave=False) as bar:
-        def progress(done: int, total: int) -> None:
-            bar.total = total  # the runs, then the capacity map's bisections
-            bar.n = done
-            bar.refresh()
-
+    progress = _Progress("reproduce", runs, "task")
+    try:
         reproduction = run_all(quick=args.quick, workers=args.workers, progress=progress)
+    finally:
+        progress.close()
     written = write_outputs(reproduction, out, quick=args.quick, video=args.video)
     fell = sorted({f"{c} ({f})" for (f, c), o in reproduction.outcomes.items() if o.result.fell})
     print(f"reproduce: {runs} runs in {reproduction.wall_time_s:.0f} s; fell: {', '.join(fell) or 'none'}; "
@@ -172,42 +246,46 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 
 def _cmd_capacity(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
-    from poise.config import build_scenario
+    from poise.config import registered_name
     from poise.experiments.capacity import CapacitySettings, capacity_map, write_capacity
+    from poise.io import check_output_dir
 
+    registered_name(args.robot, "robot", "--robot")
     controllers = [c.strip() for c in args.controller.split(",") if c.strip()]
     if not controllers:
         raise UsageError("--controller: name at least one controller")
     for name in controllers:
-        build_scenario({"robot": args.robot, "controller": name}, "--controller")  # one-line errors for bad names
+        registered_name(name, "controller", "--controller")
     if args.directions < 1 or args.directions > 360:
         raise UsageError(f"--directions: must be in [1, 360] (got {args.directions})")
     if not (0.01 <= args.tolerance <= 10.0):
         raise UsageError(f"--tolerance: must be in [0.01, 10] N·s (got {args.tolerance})")
     if not (0.01 <= args.duration <= 1.0):
         raise UsageError(f"--duration: must be in [0.01, 1] s (got {args.duration})")
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers: must be at least 1 (got {args.workers})")
+    if args.body is not None and not args.body.strip():
+        raise UsageError("--body: give a push point or body name (got an empty one)")
+    out = check_output_dir(args.out)
     settings = CapacitySettings(duration_s=args.duration, body=args.body, tolerance_ns=args.tolerance)
     if args.body is not None:  # validate the push point before any run
+        from poise.config import build_scenario
         from poise.sim.disturbances import resolve_point
         from poise.sim.simulator import build_models
 
         robot = build_models(build_scenario({"robot": args.robot}, "--robot"))[1]
         resolve_point(robot.model, robot.spec, args.body, "--body")
-    tasks = len(controllers) * args.directions
-    with tqdm(total=tasks, unit="direction", file=sys.stderr, disable=not sys.stderr.isatty(), leave=False) as bar:
-        def progress(done: int, total: int) -> None:
-            bar.n = done
-            bar.refresh()
-
+    progress = _Progress("capacity", len(controllers) * args.directions, "direction")
+    try:
         result = capacity_map(args.robot, controllers, args.directions, settings, args.workers, progress)
-    write_capacity(result, Path(args.out))
+    finally:
+        progress.close()
+    write_capacity(result, out)
     for name, values in result["controllers"].items():
         forward = values[0]
         print(f"{name}: {min(values):.1f} to {max(values):.1f} N·s (forward {forward:.1f}); "
               f"ankle bound {min(result['ankle_bound_ns']):.1f} to {max(result['ankle_bound_ns']):.1f} N·s at CoM height")
-    print(f"wrote {Path(args.out) / 'capacity.json'} and capacity.png")
+    print(f"wrote {out / 'capacity.json'} and capacity.png")
     return 0
 
 
@@ -218,7 +296,9 @@ def _cmd_describe(args: argparse.Namespace) -> int:
     from poise.robot.model import RobotModel
     from poise.robot.registry import robot_spec
 
-    spec = robot_spec(args.robot)
+    from poise.config import registered_name
+
+    spec = robot_spec(registered_name(args.robot, "robot", "--robot"))
     robot = RobotModel(spec, spec.compile())
     info = robot_info(robot, 0.005)
     model = robot.model
@@ -257,9 +337,9 @@ def _cmd_describe(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every sub-command."""
-    parser = _Parser(prog="poise", description="Humanoid standing balance with robust EPSAC, simulated in MuJoCo.")
+    parser = OneLineParser(prog="poise", description="Humanoid standing balance with robust EPSAC, simulated in MuJoCo.")
     parser.add_argument("--version", action="version", version=f"poise {__version__}")
-    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
 
     demo = commands.add_parser("demo", help="EPSAC keeps a cart-table's ZMP inside a foot after a 0.3 m/s push")
     demo.add_argument("--out", default="out/demo", help="output directory (default: out/demo)")
@@ -308,23 +388,43 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null: the reader is gone, and Python's flush at exit must not complain."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass  # stdout is no file (a test's capture): nothing to flush into a closed pipe
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the `poise` console script."""
-    from poise.config import ConfigError
+    """Entry point of the `poise` console script.
+
+    Every way out is one line at most: bad input ``poise: error: …`` (exit 2),
+    Ctrl-C or SIGTERM during a sweep ``poise: interrupted`` (exit 130), and a
+    reader of stdout that went away (``poise describe | head``) nothing at all
+    (exit 141).
+    """
     from poise.control.registry import UnknownController
+    from poise.errors import ConfigError
     from poise.robot.registry import UnknownRobot
     from poise.robot.spec import SpecError
     from poise.sim.disturbances import UnknownPushPoint
 
-    args = build_parser().parse_args(argv)
     try:
-        return int(args.handler(args))
+        args = build_parser().parse_args(argv)
+        status = int(args.handler(args))
+        sys.stdout.flush()  # a closed pipe is reported here, not at exit
+        return status
     except (UsageError, ConfigError, UnknownController, UnknownRobot, UnknownPushPoint, SpecError) as error:
-        sys.stderr.write(f"poise: error: {error}\n")
+        sys.stderr.write(f"poise: error: {clip(str(error), MESSAGE_CHARS)}\n")
         return EXIT_USAGE
     except KeyboardInterrupt:
         sys.stderr.write("poise: interrupted\n")
         return 130
+    except BrokenPipeError:
+        _quiet_stdout()
+        return EXIT_BROKEN_PIPE
 
 
 if __name__ == "__main__":

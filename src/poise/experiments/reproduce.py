@@ -143,12 +143,17 @@ def _run(scenario: Scenario) -> RunOutcome:
 
 def run_all(quick: bool = False, workers: int | None = None,
             progress: Callable[[int, int], None] | None = None) -> Reproduction:
-    """Run the plan, the same scenario only once whatever the figures that share it."""
+    """Run the plan, the same scenario only once whatever the figures that share it.
+
+    ``progress(done, total)`` counts the runs, then (full runs) the capacity
+    map's directions after them: one count from 1 to the total of both.
+    """
     runs = plan(quick)
     unique: dict[str, Scenario] = {}
     for _, _, scenario in runs:
         unique.setdefault(scenario.model_dump_json(), scenario)
     keys = list(unique)
+    total = len(keys) + (0 if quick else len(CAPACITY_CONTROLLERS) * CAPACITY_DIRECTIONS)
     workers = workers or min(len(keys), os.cpu_count() or 1)
     started = time.perf_counter()
     results: dict[str, RunOutcome] = {}
@@ -156,7 +161,7 @@ def run_all(quick: bool = False, workers: int | None = None,
         for i, key in enumerate(keys):
             results[key] = _run(unique[key])
             if progress:
-                progress(i + 1, len(keys))
+                progress(i + 1, total)
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
             futures = {pool.submit(_run, unique[key]): key for key in keys}
@@ -165,15 +170,16 @@ def run_all(quick: bool = False, workers: int | None = None,
             for done, future in enumerate(as_completed(futures), start=1):
                 results[futures[future]] = future.result()
                 if progress:
-                    progress(done, len(keys))
+                    progress(done, total)
     reproduction = Reproduction()
     for figure, controller, scenario in runs:
         reproduction.outcomes[(figure, controller)] = results[scenario.model_dump_json()]
     if not quick:
         from poise.experiments.capacity import CapacitySettings, capacity_map
 
+        after_runs = (lambda done, _: progress(len(keys) + done, total)) if progress else None
         reproduction.capacity = capacity_map("coman", list(CAPACITY_CONTROLLERS), CAPACITY_DIRECTIONS,
-                                             CapacitySettings(), workers, progress)
+                                             CapacitySettings(), workers, after_runs)
     reproduction.wall_time_s = time.perf_counter() - started
     return reproduction
 

@@ -786,8 +786,10 @@ def run_sweep(plan: SweepPlan, out_dir: str | Path, *, workers: int | None = Non
         raise SweepError(f"--workers: must be at least 1 (got {workers})")
     if workers is not None and scheduler is not None:
         raise SweepError("--workers: the cluster behind --scheduler has its own workers; give one of them")
+    from poise.io import check_output_dir
+
     started = time.perf_counter()
-    out_dir = Path(out_dir)
+    out_dir = check_output_dir(out_dir)
     fresh_dir, fresh_db = not out_dir.exists(), not (out_dir / DB_NAME).exists()
     db, done_ids = _open_results(out_dir, plan, resume)
     summary = SweepSummary(planned=len(plan.runs), db_path=db.path)
@@ -1005,7 +1007,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _interrupt) if main_thread else None
     try:
-        summary = run_sweep(plan, Path(args.out), workers=args.workers, scheduler=args.scheduler,
+        summary = run_sweep(plan, args.out, workers=args.workers, scheduler=args.scheduler,
                             resume=args.resume, save_logs=args.save_logs)
     finally:
         if main_thread:
@@ -1024,17 +1026,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 1 if summary.lost else 0
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (as ``poise``'s own)."""
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        sys.stderr.write(f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
-        raise SystemExit(2)
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m poise.experiments.sweep SWEEP.yaml --out DIR …``: ``poise sweep`` without the ``poise`` parser."""
-    parser = _Parser(prog="poise sweep", description="Run a sweep file on Dask; results in DIR/results.sqlite.")
+    from poise.cli import OneLineParser
+
+    parser = OneLineParser(prog="poise sweep", description="Run a sweep file on Dask; results in DIR/results.sqlite.")
     _configure(parser)
     args = parser.parse_args(argv)
     try:
