@@ -6,7 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from poise.config import ConfigError, PushConfig, build_scenario, load_yaml, parse_ball_flag, parse_push_flag
+from poise.config import (ConfigError, PushConfig, build_scenario, load_yaml, parse_ball_flag, parse_push_flag,
+                          validate_section)
 
 
 def test_push_flag_contract() -> None:
@@ -162,3 +163,21 @@ def test_long_values_are_quoted_short() -> None:
     with pytest.raises(ConfigError) as error:
         build_scenario({"description": [["x"] * 1000] * 1000}, "scenario")
     assert len(str(error.value)) < 300
+
+
+@pytest.mark.parametrize(("push", "message"), [
+    ({"shape": "constant", "ramp_s": 0.06}, "--push: ramp_s: must be at most half of duration_s: in [0, 0.05] s (got 0.06)"),
+    ({"shape": "profile"}, "--push: profile: must list at least two [τ, fraction] points"),
+    ({"profile": [[0, 0], [0.1, 1]]}, "--push: profile: is only used with shape 'profile'"),
+])
+def test_push_shape_problems_name_their_field(push: dict, message: str) -> None:
+    """A push's shape checks name ramp_s or profile (not '(top level)'), with the range that depends on duration_s."""
+    with pytest.raises(ConfigError) as error:
+        validate_section(PushConfig, {"peak_n": 50, "duration_s": 0.1, **push}, "--push")
+    assert str(error.value).startswith(message)
+
+
+def test_a_value_in_the_range_text_is_still_quoted() -> None:
+    """``radius_m: 0`` against a bound of 0.005 still shows the value given."""
+    with pytest.raises(ConfigError, match=r"radius_m: Input should be greater than 0.005 \(got 0\)"):
+        build_scenario({"ball": {"mass_kg": 1, "speed_m_s": 3, "radius_m": 0}}, "scenario")

@@ -51,11 +51,16 @@ class _Strict(BaseModel):
 
 
 class FieldProblem(ValueError):
-    """A model validator's complaint about one of its fields (``field``: a dotted path inside the model)."""
+    """A model validator's complaint about one of its fields (``field``: a dotted path inside the model).
+
+    Its text is ``field: message``, so that pydantic's own report names the
+    field too; :func:`one_line_error` puts ``field`` on the path instead.
+    """
 
     def __init__(self, field: str, message: str) -> None:
-        super().__init__(message)
+        super().__init__(f"{field}: {message}")
         self.field = field
+        self.message = message
 
 
 class PushConfig(_Strict):
@@ -83,16 +88,18 @@ class PushConfig(_Strict):
     @model_validator(mode="after")
     def _shape_fits(self) -> "PushConfig":
         if self.shape == "constant" and 2 * self.ramp_s > self.duration_s:
-            raise ValueError(f"ramp_s ({self.ramp_s}) must be at most half of duration_s ({self.duration_s})")
+            raise FieldProblem("ramp_s", f"must be at most half of duration_s: in [0, {self.duration_s / 2:g}] s"
+                                         f" (got {self.ramp_s:g})")
         if self.shape == "profile":
             points = self.profile or []
             times = [t for t, _ in points]
             if len(points) < 2 or times != sorted(times) or times[0] < 0 or times[-1] > self.duration_s:
-                raise ValueError("profile must list at least two [τ, fraction] points, τ increasing in [0, duration_s]")
+                raise FieldProblem("profile", "must list at least two [τ, fraction] points, τ increasing in"
+                                              f" [0, duration_s] = [0, {self.duration_s:g}] s")
             if any(not (0.0 <= f <= 1.0) for _, f in points):
-                raise ValueError("profile fractions must be in [0, 1] (the force is fraction × peak_n)")
+                raise FieldProblem("profile", "fractions must be in [0, 1] (the force is fraction × peak_n)")
         elif self.profile is not None:
-            raise ValueError("profile is only used with shape 'profile'")
+            raise FieldProblem("profile", "is only used with shape 'profile'")
         return self
 
     @property
@@ -301,14 +308,14 @@ def one_line_error(error: ValidationError, source: str, model: type[BaseModel] |
     problem = first.get("ctx", {}).get("error")
     path = [clip(str(p)) for p in loc] + ([problem.field] if isinstance(problem, FieldProblem) else [])
     field = ".".join(path) or "(top level)"
-    message = first["msg"].removeprefix("Value error, ")
+    message = problem.message if isinstance(problem, FieldProblem) else first["msg"].removeprefix("Value error, ")
     got = first.get("input")
     got_text = "" if isinstance(got, dict) or isinstance(problem, FieldProblem) else f" (got {quote(got)})"
     if first["type"] == "extra_forbidden":
         holder = _model_at(model, loc)
         message = "unknown field" + (f"; fields here: {', '.join(holder.model_fields)}" if holder else "")
         got_text = ""
-    elif got_text and quote(got) in message:
+    elif isinstance(got, str) and quote(got) in message:
         got_text = ""  # the message quotes the value already
     return ConfigError(f"{source}: {field}: {message}{got_text}")
 
