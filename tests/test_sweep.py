@@ -255,6 +255,18 @@ def test_malformed_sweep_file_is_one_line_exit_2_and_writes_nothing(tmp_path: Pa
     ("push: {peak_n: 50, duration_s: 0.1}\ngrid:\n  push.body: [pelvis, elbow]\n", "push.body"),
     ("random: {draws: 2, parameters: {push.peak_n: {lo: 9, hi: 1}}}\n", "random.parameters.push.peak_n"),
     ("controllers: [zmp]\ngrid:\n  controller: [zmp]\n", "grid.controller"),
+    ("push: {peak_n: 50, duration_s: 0.1}\nrandom: {draws: 2, parameters: {push.peak_n: {lo: 1, hi: .inf}}}\n",
+     "random.parameters.push.peak_n: hi: Input should be a finite number"),
+    ("push: {peak_n: 50, duration_s: 0.1}\nrandom: {draws: 2, parameters: {push.peak_n: {lo: -1e308, hi: 1e308}}}\n",
+     "hi − lo must be a finite number"),
+    ("random: {draws: 2, parameters: {seed: {lo: 0, hi: 1e300}}}\n", "whole numbers are drawn in [-2^63, 2^63 - 1]"),
+    ("random: {draws: true, parameters: {seed: [1, 2]}}\n", "random.draws: Input should be a valid integer"),
+    ("grid:\n  duration: [true, 1]\n", "duration_s: Input should be a valid number (got True)"),
+    ("grid:\n  duration: [0.001]\n", "duration_s: must hold at least one control period"),
+    ("duration_s: 1\npush: {peak_n: 50, duration_s: 0.1}\ngrid:\n  push.at_s: [0.5, 1.5]\n", "push.at_s: must be before"),
+    ("grid:\n  seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\nrandom: {draws: 1000000, parameters: {seed: [1, 2]}}\n",
+     "10 × 1000000 random draws = 10,000,000 runs; a sweep holds at most 1,000,000"),
+    ("push: {peak_n: 50, duraton_s: 0.1}\n", "push.duraton_s: unknown field"),
 ])
 def test_bad_sweep_fields_are_named_on_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
                                                 text: str, field: str) -> None:
@@ -278,3 +290,69 @@ def test_add_parser_registers_sweep_with_a_handler(capsys: pytest.CaptureFixture
     args = parser.parse_args(["sweep", "robustness", "--out", "unused", "--dry-run"])
     assert args.handler(args) == 0
     assert "216 runs" in capsys.readouterr().out
+
+
+def test_unreachable_schedulers_fail_fast_on_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A malformed address, a closed port, a port where no Dask scheduler answers: one line each, in seconds."""
+    import socket
+
+    silent = socket.socket()  # accepts connections and never answers
+    silent.bind(("127.0.0.1", 0))
+    silent.listen()
+    try:
+        for address, expected, limit in (
+                ("garbage", "'garbage' is not a scheduler address", 3.0),
+                ("tcp://127.0.0.1:1", "cannot reach 127.0.0.1:1", 3.0),
+                (f"tcp://127.0.0.1:{silent.getsockname()[1]}", "no Dask scheduler answers", 8.0)):
+            started = time.perf_counter()
+            assert main(["tiny", "--out", str(tmp_path / "out"), "--scheduler", address]) == 2
+            err = capsys.readouterr().err
+            assert time.perf_counter() - started < limit, address
+            assert len(err.splitlines()) == 1 and expected in err and "Traceback" not in err, err
+            assert not (tmp_path / "out").exists()
+    finally:
+        silent.close()
+
+
+def test_ctrl_c_prints_one_line_and_no_worker_tracebacks(tmp_path: Path) -> None:
+    """SIGINT to the whole process group (a terminal's Ctrl-C) mid-sweep: `poise: interrupted` and nothing else."""
+    sweep = _seed_sweep(tmp_path / "seeds.yaml", seeds=16)
+    out = tmp_path / "out"
+    process = subprocess.Popen([sys.executable, "-m", "poise.cli", "sweep", str(sweep), "--out", str(out),
+                                "--workers", "2"], start_new_session=True, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 40
+        while _count(out / DB_NAME) < 1:
+            assert process.poll() is None, "the sweep ended before it could be interrupted"
+            assert time.monotonic() < deadline, "no row within 40 s"
+            time.sleep(0.02)
+        os.killpg(process.pid, signal.SIGINT)
+        _, err = process.communicate(timeout=60)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait(timeout=10)
+    lines = err.splitlines()
+    assert process.returncode == 130
+    assert lines[-1] == "poise: interrupted" and "Traceback" not in err
+    assert len(lines) == 2 and lines[0].startswith("sweep 'seeds': 16 runs"), err  # the start line, then the one line
+
+
+def test_concurrent_resumes_never_run_a_run_twice(tmp_path: Path) -> None:
+    """Two `--resume` sweeps started together on one --out: every run recorded once and run by one of them."""
+    sweep = _seed_sweep(tmp_path / "seeds.yaml", seeds=12)
+    out = tmp_path / "out"
+    command = [*SWEEP_CLI, str(sweep), "--out", str(out), "--workers", "1", "--resume"]
+    processes = [subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    outputs = [p.communicate(timeout=240) for p in processes]
+    for process, (stdout, stderr) in zip(processes, outputs):
+        assert process.returncode == 0, stderr
+    done = [0 if "nothing run here" in stdout else int(stdout.split("sweep: ")[1].split(" done")[0])
+            for stdout, _ in outputs]
+    assert sum(done) == 12, outputs  # no run executed twice, none left out
+    connection = sqlite3.connect(out / DB_NAME)
+    total, distinct = connection.execute("SELECT count(*), count(DISTINCT run_id) FROM runs").fetchone()
+    claims = connection.execute("SELECT count(*) FROM claims").fetchone()[0]
+    connection.close()
+    assert total == distinct == 12 and claims == 0

@@ -68,7 +68,7 @@ import time
 import types
 import typing
 import zlib
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from importlib import resources
@@ -89,6 +89,7 @@ from poise.config import (
     section_model,
 )
 from poise.errors import clip, quote
+from poise.experiments.claims import RunClaims
 
 #: The results database inside ``--out``.
 DB_NAME = "results.sqlite"
@@ -103,8 +104,6 @@ _IN_FLIGHT_PER_THREAD = 8
 #: Most runs in one sweep (grid × draws), checked before the plan is expanded: 10⁶ runs of 5 s are
 #: about 1,400 CPU days, and validating them alone takes minutes.
 MAX_RUNS = 1_000_000
-#: How long to wait for a scheduler's first worker (s).
-_WORKER_WAIT_S = 60.0
 
 
 class SweepError(ConfigError):
@@ -681,6 +680,7 @@ class SweepSummary:
     failed: int = 0
     lost: int = 0
     skipped: int = 0
+    elsewhere: int = 0
     workers: int = 0
     wall_time_s: float = 0.0
     startup_s: float = 0.0
@@ -702,8 +702,12 @@ class SweepSummary:
         """The one summary line printed at the end."""
         if self.skipped == self.planned:
             return f"sweep: nothing to run: all {self.planned} runs are already in {self.db_path}"
+        if self.elsewhere and not (self.done or self.failed):
+            return (f"sweep: nothing run here: {self.skipped} runs already done, {self.elsewhere} taken by another"
+                    f" sweep running on {self.db_path}")
         lost = f" ({self.lost} lost with their workers: not recorded, --resume reruns them)" if self.lost else ""
-        return (f"sweep: {self.done} done, {self.failed} failed{lost}, {self.skipped} skipped of {self.planned} runs"
+        elsewhere = f", {self.elsewhere} left to another sweep on this database" if self.elsewhere else ""
+        return (f"sweep: {self.done} done, {self.failed} failed{lost}, {self.skipped} skipped{elsewhere} of {self.planned} runs"
                 f" in {self.wall_time_s:.1f} s ({self.runs_per_minute:.1f} runs/min on {_workers(self.workers)});"
                 f" wrote {self.db_path}")
 
@@ -736,34 +740,6 @@ class _Progress:
         self.bar.close()
 
 
-def _connect(workers: int | None, scheduler: str | None, todo: int):  # type: ignore[no-untyped-def]
-    """A Client and the cluster it owns (None for an existing scheduler)."""
-    import logging
-
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError:
-        raise SweepError("sweeps run on Dask: pip install 'poise[cluster]'") from None
-
-    if scheduler is not None:
-        try:
-            client = Client(scheduler, timeout="10s", set_as_default=False)
-        except (OSError, TimeoutError, ValueError) as error:
-            raise SweepError(f"--scheduler: cannot connect to {scheduler}: {error}") from None
-        try:
-            client.wait_for_workers(1, timeout=_WORKER_WAIT_S)
-        except TimeoutError:
-            client.close()
-            raise SweepError(f"--scheduler: no worker joined {scheduler} within {_WORKER_WAIT_S:.0f} s;"
-                             f" start one with 'dask worker {scheduler}'") from None
-        return client, None
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-    n = max(1, min(workers or cores, todo))
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=logging.ERROR)
-    return Client(cluster, set_as_default=False), cluster
-
-
 def run_sweep(plan: SweepPlan, out_dir: str | Path, *, workers: int | None = None, scheduler: str | None = None,
               resume: bool = False, save_logs: bool = False, progress: bool | None = None) -> SweepSummary:
     """Run a plan on Dask, one committed row per finished run in ``out_dir/results.sqlite``.
@@ -781,15 +757,17 @@ def run_sweep(plan: SweepPlan, out_dir: str | Path, *, workers: int | None = Non
         SweepError: bad flags, a database holding other results, an unreachable scheduler.
     """
     from poise import __version__
+    from poise.experiments.cluster import check_scheduler, connect, shut_down
+    from poise.io import check_output_dir
 
     if workers is not None and workers < 1:
         raise SweepError(f"--workers: must be at least 1 (got {workers})")
     if workers is not None and scheduler is not None:
         raise SweepError("--workers: the cluster behind --scheduler has its own workers; give one of them")
-    from poise.io import check_output_dir
-
     started = time.perf_counter()
     out_dir = check_output_dir(out_dir)
+    if scheduler is not None:
+        check_scheduler(scheduler)  # before the database exists: an unreachable one leaves nothing behind
     fresh_dir, fresh_db = not out_dir.exists(), not (out_dir / DB_NAME).exists()
     db, done_ids = _open_results(out_dir, plan, resume)
     summary = SweepSummary(planned=len(plan.runs), db_path=db.path)
@@ -807,27 +785,31 @@ def run_sweep(plan: SweepPlan, out_dir: str | Path, *, workers: int | None = Non
         (out_dir / "logs").mkdir(exist_ok=True)
     client = cluster = None
     bar = None
+    claims = RunClaims(db.path)
     try:
-        client, cluster = _connect(workers, scheduler, len(todo))
-        summary.workers = len(client.nthreads())
-        threads = sum(client.nthreads().values()) or 1
-        summary.startup_s = time.perf_counter() - started
-        sys.stderr.write(f"sweep '{plan.name}': {plan.describe()}; {summary.skipped} already done, {len(todo)} to run"
-                         f" on {_workers(summary.workers)} ({scheduler or 'LocalCluster'})\n")
-        bar = _Progress(len(todo), sys.stderr.isatty() if progress is None else progress)
-        _execute(client, todo, db, out_dir, save_logs, threads, summary, bar)
+        mine = _claimed(todo, claims, summary)
+        first = next(mine, None)  # claimed before the cluster starts: none left means no cluster at all
+        if first is not None:
+            client, cluster = connect(workers, scheduler, len(todo))
+            summary.workers = len(client.nthreads())
+            threads = sum(client.nthreads().values()) or 1
+            summary.startup_s = time.perf_counter() - started
+            sys.stderr.write(f"sweep '{plan.name}': {plan.describe()}; {summary.skipped} already done,"
+                             f" {len(todo)} to run on {_workers(summary.workers)} ({scheduler or 'LocalCluster'})\n")
+            bar = _Progress(len(todo), sys.stderr.isatty() if progress is None else progress)
+            _execute(client, itertools.chain([first], mine), db, out_dir, save_logs, threads, summary, bar)
     finally:
         if bar is not None:
             bar.close()
-        if client is not None:
-            client.close(timeout=10)
-        if cluster is not None:
-            cluster.close(timeout=10)
+        shut_down(client, cluster)
+        claims.release()
+        others = claims.others_active()
+        claims.close()
         recorded = len(db.run_ids())
         db.set_meta(complete="true" if recorded >= len(plan.runs) else "false",
                     updated_at=datetime.now(UTC).isoformat(timespec="seconds"))
         db.close()
-        if fresh_db and not recorded:  # failed before the first row: leave nothing behind
+        if fresh_db and not recorded and not others:  # failed before the first row: leave nothing behind
             _remove_empty(out_dir, fresh_dir, save_logs)
     summary.wall_time_s = time.perf_counter() - started
     return summary
@@ -843,14 +825,30 @@ def _remove_empty(out_dir: Path, fresh_dir: bool, save_logs: bool) -> None:
             pass
 
 
-def _execute(client, todo: list[PlannedRun], db: ResultsDB, out_dir: Path, save_logs: bool,  # type: ignore[no-untyped-def]
+#: Runs claimed at a time: small, so that sweeps sharing a database share the work evenly.
+_CLAIM_BATCH = 16
+
+
+def _claimed(todo: list[PlannedRun], claims: RunClaims, summary: SweepSummary) -> Iterator[PlannedRun]:
+    """The runs of ``todo`` this sweep has claimed, claimed batch by batch as they are needed.
+
+    A run another sweep has recorded or holds meanwhile is left to it (counted in ``summary.elsewhere``).
+    """
+    for start in range(0, len(todo), _CLAIM_BATCH):
+        batch = todo[start:start + _CLAIM_BATCH]
+        mine = claims.claim(run.run_id for run in batch)
+        summary.elsewhere += len(batch) - len(mine)
+        yield from (run for run in batch if run.run_id in mine)
+
+
+def _execute(client, todo: Iterator[PlannedRun], db: ResultsDB, out_dir: Path, save_logs: bool,  # type: ignore[no-untyped-def]
              threads: int, summary: SweepSummary, bar: _Progress) -> None:
     """Submit the runs (a bounded number in flight) and record each as it finishes."""
     from uuid import uuid4
 
     from distributed import as_completed
 
-    queue = iter(todo)
+    queue = todo
     by_key: dict[str, PlannedRun] = {}
     flow = as_completed(loop=client.loop, with_results=True, raise_errors=False)
 
