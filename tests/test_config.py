@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
@@ -113,6 +114,8 @@ def test_a_run_holds_at_least_one_control_period() -> None:
     assert str(error.value) == ("scenario: duration_s: must hold at least one control period: in [0.005, 600] s"
                                 " with control_dt_s = 0.005 s (got 0.001)")
     assert build_scenario({"duration_s": 0.005}, "scenario").duration_s == 0.005
+    with pytest.raises(ConfigError, match="duration_s: must hold at least one control period"):
+        build_scenario({"duration_s": math.nextafter(0.005, 0.0)}, "scenario")  # one ulp short
 
 
 @pytest.mark.parametrize(("section", "fields", "bounds"), [

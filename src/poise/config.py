@@ -235,7 +235,7 @@ class Scenario(_Strict):
                 "control_dt_s",
                 f"must be a whole multiple of physics_dt_s ({self.physics_dt_s:g} s) (got {self.control_dt_s:g})",
             )
-        if self.duration_s < self.control_dt_s * (1 - 1e-9):
+        if self.duration_s < self.control_dt_s:
             raise FieldProblem("duration_s", f"must hold at least one control period: in [{self.control_dt_s:g}, 600] s"
                                              f" with control_dt_s = {self.control_dt_s:g} s (got {self.duration_s:g})")
         return self
