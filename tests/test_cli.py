@@ -230,3 +230,14 @@ def test_a_closed_stdout_ends_quietly() -> None:
     finally:
         os.close(write)
     assert result.returncode == 141 and result.stderr == ""
+
+
+def test_an_unusable_mujoco_gl_is_one_line() -> None:
+    """MUJOCO_GL=garbage makes `import mujoco` raise: one line naming the variable and what works, exit 2."""
+    import os
+
+    result = subprocess.run([sys.executable, "-m", "poise.cli", "describe"], capture_output=True, text=True,
+                            timeout=120, env={**os.environ, "MUJOCO_GL": "garbage"})
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert result.stderr.splitlines() == [result.stderr.strip()] and "MUJOCO_GL='garbage'" in result.stderr
+    assert "MUJOCO_GL=egl" in result.stderr

@@ -397,6 +397,19 @@ def _quiet_stdout() -> None:
         pass  # stdout is no file (a test's capture): nothing to flush into a closed pipe
 
 
+def _mujoco_problem() -> str | None:
+    """Why MuJoCo cannot be imported, as one line (it reads MUJOCO_GL then), or None if it can."""
+    try:
+        import mujoco  # noqa: F401
+    except Exception as error:  # noqa: BLE001 - an invalid MUJOCO_GL raises RuntimeError, a missing OSMesa AttributeError
+        setting = os.environ.get("MUJOCO_GL")
+        if setting is None:
+            return f"MuJoCo cannot be imported ({clip(str(error))}); reinstall it: pip install --force-reinstall mujoco"
+        return (f"MUJOCO_GL={clip(repr(setting))}: MuJoCo cannot start with it ({clip(str(error))});"
+                " use MUJOCO_GL=egl (headless), glfw (with a display), or leave it unset")
+    return None
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `poise` console script.
 
@@ -405,6 +418,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     reader of stdout that went away (``poise describe | head``) nothing at all
     (exit 141).
     """
+    problem = _mujoco_problem()
+    if problem is not None:
+        sys.stderr.write(f"poise: error: {problem}\n")
+        return EXIT_USAGE
     from poise.control.registry import UnknownController
     from poise.errors import ConfigError
     from poise.robot.registry import UnknownRobot

@@ -25,10 +25,12 @@ A sweep file is a YAML mapping of
 
 Every run is validated as a :class:`~poise.config.Scenario` (and its push and
 ball bodies looked up on the robot) before anything runs; the first bad one
-ends the sweep with one line naming it and the field.
+ends the sweep with one line naming it and the field. A sweep holds at most
+:data:`MAX_RUNS` runs, counted before the plan is expanded.
 
-Runs go to a Dask cluster (a :class:`distributed.LocalCluster` of one
-single-threaded worker process per core, or an existing scheduler). Each
+Runs go to a Dask cluster (:mod:`poise.experiments.cluster`: a
+:class:`distributed.LocalCluster` of one single-threaded worker process per
+core, or an existing scheduler, checked in seconds). Each
 task returns a plain dict; the client, and only the client, inserts it into
 the table ``runs`` of ``DIR/results.sqlite`` and commits it, so a finished
 run is on disk as soon as it is reported. ``run_id`` (a hash of the resolved
@@ -36,7 +38,10 @@ scenario, name and description left out) is the primary key: ``--resume``
 skips the run_ids already there, and no run can be recorded twice. A run
 whose simulation raised is recorded with ``status = 'error'`` and the error
 text; a task Dask could not complete (its workers kept dying) is not
-recorded, so a later ``--resume`` runs it again.
+recorded, so a later ``--resume`` runs it again. Sweeps sharing one
+database (two ``--resume`` at once) claim runs before running them
+(:mod:`poise.experiments.claims`, tables ``claims`` and ``claimers``), so no
+run is run twice.
 
 The columns: ``run_id``, ``run_index`` (position in the plan), ``status``,
 ``error``; every scenario field flattened (``robot``, ``controller``,
