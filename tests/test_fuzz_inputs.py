@@ -12,6 +12,7 @@ import contextlib
 import io
 import math
 import tempfile
+import typing
 from pathlib import Path
 
 import yaml
@@ -49,6 +50,13 @@ def _refused(*argv: str, out: Path) -> None:
     assert not out.exists(), argv
 
 
+def _holds_a_number(annotation: object) -> bool:
+    """Whether a field's annotation is a number, or an optional one (``Real | None``)."""
+    options = typing.get_args(annotation) if typing.get_origin(annotation) is typing.Union else (annotation,)
+    return any((typing.get_args(a)[0] if typing.get_origin(a) is typing.Annotated else a) in (float, int)
+               for a in options)
+
+
 def _number_paths() -> dict[str, tuple[type[BaseModel], str]]:
     """Every numeric field of the scenario: dotted path → (its model, its name)."""
     paths: dict[str, tuple[type[BaseModel], str]] = {}
@@ -56,8 +64,7 @@ def _number_paths() -> dict[str, tuple[type[BaseModel], str]]:
         section = section_model(info.annotation)
         for model, field, path in ([(section, f, f"{name}.{f}") for f in section.model_fields] if section
                                    else [(Scenario, name, name)]):
-            annotation = model.model_fields[field].annotation
-            if annotation in (float, int) or str(annotation).startswith("typing.Optional[typing.Annotated[float"):
+            if _holds_a_number(model.model_fields[field].annotation):
                 paths[path] = (model, field)
     return paths
 
@@ -223,3 +230,10 @@ def test_any_file_is_a_scenario_or_one_line_error(content: bytes) -> None:
             build_scenario(load_yaml(path), str(path))
         except ConfigError as error:
             assert "\n" not in str(error) and len(str(error)) <= MESSAGE_CHARS
+
+
+def test_every_numeric_field_is_fuzzed() -> None:
+    """The mutations reach every number of the schema (a new field is fuzzed without editing this file)."""
+    assert {"duration_s", "seed", "robust_strength", "push.peak_n", "ball.radius_m", "sensor_fault.magnitude",
+            "mismatch.mass_scale", "sensors.delay_s"} <= set(NUMBER_PATHS)
+    assert "push.profile" not in NUMBER_PATHS and "push.shape" not in NUMBER_PATHS

@@ -49,8 +49,8 @@ class OneLineParser(argparse.ArgumentParser):
 class _Progress:
     """Progress of a long command on stderr: a tqdm bar on a terminal, else a plain line per step done.
 
-    A log file or a CI job gets ``reproduce: 5/48 done (12 s)`` lines instead
-    of a bar's carriage returns.
+    A log file or a CI job gets ``reproduce: 5/48 tasks done (12 s)`` lines
+    instead of a bar's carriage returns.
     """
 
     def __init__(self, label: str, total: int, unit: str) -> None:
@@ -292,11 +292,10 @@ def _cmd_capacity(args: argparse.Namespace) -> int:
 def _cmd_describe(args: argparse.Namespace) -> int:
     import mujoco
 
+    from poise.config import registered_name
     from poise.robot.info import robot_info
     from poise.robot.model import RobotModel
     from poise.robot.registry import robot_spec
-
-    from poise.config import registered_name
 
     spec = robot_spec(registered_name(args.robot, "robot", "--robot"))
     robot = RobotModel(spec, spec.compile())
@@ -413,10 +412,10 @@ def _mujoco_problem() -> str | None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `poise` console script.
 
-    Every way out is one line at most: bad input ``poise: error: …`` (exit 2),
-    Ctrl-C or SIGTERM during a sweep ``poise: interrupted`` (exit 130), and a
-    reader of stdout that went away (``poise describe | head``) nothing at all
-    (exit 141).
+    Every way out is one line at most: bad input (a file, a flag, a parameter,
+    MUJOCO_GL) ``poise: error: …`` (exit 2), Ctrl-C (or SIGTERM during a
+    sweep) ``poise: interrupted`` (exit 130), and a reader of stdout that went
+    away (``poise describe | head``) nothing at all (exit 141).
     """
     problem = _mujoco_problem()
     if problem is not None:
