@@ -11,7 +11,7 @@ from poise.models import double_integrator_model
 
 
 def test_returns_a_double_integrator_to_zero_without_overshoot() -> None:
-    """From 2 rad/s (a push's angular velocity) the angle rises, returns to 0, never crosses it."""
+    """From 2 rad/s (a push's angular velocity) the angle rises as a free body's would, returns, never crosses 0."""
     ts = 0.005
     plant = double_integrator_model(ts)
     axis = AttitudeAxis(AttitudeParams(), ts)
@@ -21,9 +21,10 @@ def test_returns_a_double_integrator_to_zero_without_overshoot() -> None:
         x = plant.a @ x + plant.b * a
         angles.append(x[0])
     angles = np.array(angles)
-    # It yields (the reference starts from the measured angle) and brakes over the 0.1 s horizon:
-    # 2 rad/s carries the trunk about 2°.
-    assert 0.02 < angles.max() < 0.1
+    # The free-body reference from (0, 2 rad/s) peaks at 2·τ_r/e (critically damped, τ_r = 0.3 s):
+    # the trunk carries on turning and is brought back; the seed's first-order reference stopped it near 2°.
+    peak = 2.0 * AttitudeParams().return_time_s / np.e
+    assert abs(angles.max() - peak) < 0.2 * peak
     assert angles.min() > -1e-3 * angles.max()  # no overshoot through upright
     assert abs(angles[-1]) < 1e-3
 

@@ -99,17 +99,22 @@ def test_release_gives_the_runs_back(db: Path) -> None:
 
 
 def test_concurrent_claimers_never_take_one_run_twice(db: Path) -> None:
-    """Four sweeps claiming batches of the same runs at once: every run claimed exactly once."""
+    """Four sweeps claiming batches of the same runs at once: every run claimed exactly once.
+
+    A barrier releases the four together before every batch, so each batch is
+    contended by all of them however the machine schedules the threads.
+    """
     taken: list[set[str]] = [set() for _ in range(4)]
-    ready = threading.Barrier(4)
+    together = threading.Barrier(4)
+    attempts = [0] * 4
 
     def work(k: int) -> None:
         claims = RunClaims(db)  # a connection per thread, as a connection per process
         try:
-            ready.wait(timeout=30)
             for start in range(0, len(RUN_IDS), 5):
+                together.wait(timeout=30)
                 taken[k] |= claims.claim(RUN_IDS[start:start + 5])
-                time.sleep(0.002)  # as a sweep between batches: the others get their turn
+                attempts[k] += 1
         finally:
             claims.close()
 
@@ -120,4 +125,5 @@ def test_concurrent_claimers_never_take_one_run_twice(db: Path) -> None:
         thread.join(timeout=60)
     assert sum(len(t) for t in taken) == len(RUN_IDS)
     assert set().union(*taken) == set(RUN_IDS)
-    assert sum(bool(t) for t in taken) > 1  # the claimers did run side by side
+    batches = len(range(0, len(RUN_IDS), 5))
+    assert attempts == [batches] * 4  # every claimer tried every batch, side by side

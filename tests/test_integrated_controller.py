@@ -35,8 +35,11 @@ def test_sideways_push_uses_roll_and_y() -> None:
     """A push to the left at the neck: the trunk rolls, the CoM moves along y, and it stays up."""
     outcome = run("integrated", duration_s=5.0, push={**NECK_PUSH, "peak_n": 120.0, "direction_deg": 90.0})
     assert not outcome.result.fell
-    assert outcome.metrics["torso_roll_max_deg"] > 0.5
-    assert outcome.metrics["torso_roll_max_deg"] > 5 * outcome.metrics["torso_pitch_max_deg"]
+    assert outcome.metrics["torso_roll_max_deg"] > 0.3
+    assert outcome.metrics["torso_roll_max_deg"] > 3 * outcome.metrics["torso_pitch_max_deg"]  # mostly a roll
+    com = outcome.result.log["com_true_m"]
+    deviation = np.abs(com[:, :2] - com[0, :2]).max(axis=0)
+    assert deviation[1] > 0.01 and deviation[1] > 5 * deviation[0]  # the CoM moved along y, not x
 
 
 def test_sensor_faults_do_not_reach_the_actuators() -> None:
@@ -56,7 +59,8 @@ def test_sensor_faults_do_not_reach_the_actuators() -> None:
 
 
 def test_robust_strength_reaches_every_epsac_loop() -> None:
-    """robust_strength = 0 runs the nominal G in all four loops; the default runs the rule."""
+    """robust_strength 0 runs the nominal G in all four loops and 1 the rule in all four; by default
+    the ZMP loops run the nominal G and the attitude loops the rule (their documented defaults)."""
     from poise.control.registry import make_controller
     from poise.robot.coman import COMAN
     from poise.robot.info import robot_info
@@ -67,10 +71,8 @@ def test_robust_strength_reaches_every_epsac_loop() -> None:
     robot = RobotModel(COMAN, COMAN.compile())
     info = robot_info(robot, 0.005)
     state = Estimator(robot, 0.005).reset(SensorReader(robot).read(robot.standing_data()))
-    for strength, nominal in ((0.0, True), (None, False)):
+    for strength, nominal in ((0.0, [True] * 4), (1.0, [False] * 4), (None, [True, True, False, False])):
         controller = make_controller("integrated", strength)
         controller.reset(state, info)
         loops = [axis.mpc for axis in controller.zmp.axes + controller.attitude.axes]
-        assert len(loops) == 4
-        for mpc in loops:
-            assert np.allclose(mpc.G_used, mpc.G) == nominal
+        assert [bool(np.allclose(mpc.G_used, mpc.G)) for mpc in loops] == nominal

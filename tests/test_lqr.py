@@ -47,8 +47,8 @@ def com_state(com: tuple[float, float], velocity: tuple[float, float]) -> RobotS
 
 
 def started(params: LqrParams | None = None) -> LqrStabilizer:
-    """An LQR stabilizer reset at rest with the CoM at the origin."""
-    controller = LqrStabilizer(params)
+    """An LQR stabilizer reset at rest with the CoM at the origin, its reference made from the measured state."""
+    controller = LqrStabilizer(params or LqrParams(reference_time_constant_s=0.0))
     controller.reset(com_state((0.0, 0.0), (0.0, 0.0)), coman_info())
     return controller
 
@@ -95,17 +95,19 @@ def test_acceleration_is_clipped_to_keep_the_zmp_inside() -> None:
     com, velocity = (0.02, 0.0), (0.8, 0.0)
     state = com_state(com, velocity)
     unclipped = -controller.gain @ np.array([com[0], velocity[0]])
-    p_max = info.support_polygon_m[:, 0].max() - 0.01
+    p_max = info.support_polygon_m[:, 0].max()
     clipped = (com[0] - p_max) * GRAVITY_M_S2 / info.com_height_m
     assert unclipped < clipped  # the bound is active …
     reference = controller.step(state)
-    assert reference.pelvis_acceleration_m_s2[0] == pytest.approx(clipped, rel=1e-12)  # … and holds
+    kappa = info.com_per_pelvis[0]  # the pelvis moves by the CoM's motion over κ
+    assert reference.pelvis_acceleration_m_s2[0] * kappa == pytest.approx(clipped, rel=1e-12)  # … and holds
     assert controller.zmp_command_m[0] == pytest.approx(p_max, rel=1e-12)
     position, speed = next_reference(com[0], velocity[0], clipped, TS)
-    assert reference.pelvis_position_m[0] - state.pelvis_position_m[0] == pytest.approx(position - com[0], rel=1e-12)
-    assert reference.pelvis_velocity_m_s[0] == pytest.approx(speed, rel=1e-12)
-    assert controller.step(com_state((0.001, 0.0), (0.0, 0.0))).pelvis_acceleration_m_s2[0] == pytest.approx(
-        -controller.gain[0] * 0.001, rel=1e-12)  # inside, the plain LQR law
+    assert (reference.pelvis_position_m[0] - state.pelvis_position_m[0]) * kappa == pytest.approx(
+        position - com[0], rel=1e-12)
+    assert reference.pelvis_velocity_m_s[0] * kappa == pytest.approx(speed, rel=1e-12)
+    inside = controller.step(com_state((0.001, 0.0), (0.0, 0.0))).pelvis_acceleration_m_s2[0] * kappa
+    assert inside == pytest.approx(-controller.gain[0] * 0.001, rel=1e-12)  # inside, the plain LQR law
 
 
 def test_unconverged_recursion_raises() -> None:

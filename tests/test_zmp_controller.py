@@ -38,12 +38,13 @@ def test_moves_the_com_to_the_zmp_reference_without_a_push() -> None:
     assert np.abs(log["com_true_m"][:, :2] - log["com_true_m"][0, :2]).max() < 1e-3
 
 
-def test_stays_up_under_the_paper_push_at_the_pelvis_with_the_torso_upright() -> None:
-    """180 N half sine at the pelvis: it stays up, the torso turns less than with the open loop."""
+def test_stays_up_under_the_paper_push_at_the_pelvis_and_moves_the_com_less() -> None:
+    """180 N half sine at the pelvis: it stays up, its CoM strays less than the open loop's and settles sooner."""
     zmp = run("zmp", duration_s=5.0, push=PELVIS_PUSH)
     open_loop = run("open-loop", duration_s=5.0, push=PELVIS_PUSH)
     assert not zmp.result.fell
-    assert zmp.metrics["torso_pitch_max_deg"] < open_loop.metrics["torso_pitch_max_deg"]
+    assert zmp.metrics["com_dev_max_m"] < open_loop.metrics["com_dev_max_m"]
+    assert zmp.metrics["com_settling_time_s"] < open_loop.metrics["com_settling_time_s"]
     assert abs(zmp.metrics["com_final_offset_m"]) < 0.005
 
 

@@ -4,52 +4,86 @@ Each angle is robust EPSAC on the double integrator (input the angular
 acceleration, output the torso angle), realigned every period to the
 torso's measured angle and rate (pelvis IMU and waist encoders), with the
 standing posture as its set point and the seed's 5 Hz disturbance filter.
-The acceleration it applies makes the next torso reference from the
-measured state, so the upper body yields to a push by rotating and returns
-upright with the double integrator's soft dynamics; the IK turns the trunk
-about the hips (a hip strategy) while the pelvis is held where it stands.
+The acceleration it applies moves the torso's reference plan
+(:class:`poise.control.plan.ReferencePlan`), so the upper body yields to a
+push by rotating and returns upright with soft dynamics; the IK turns the
+trunk about the hips (a hip strategy) while the pelvis is held where it stands.
+
+The reference EPSAC tracks (``return_time_s``): the seed wants the body to
+behave "as a free rotational body in space that rejects, with a soft dynamic
+behaviour, the external disturbances". A free body keeps its rate; the
+reference is therefore the critically damped return from the measured angle
+θ *and rate* θ̇ to the set point w, with time constant τ_r,
+
+.. math::
+
+    r(t+s) = w + \\big((\\theta - w)(1 + s/\\tau_r) + \\dot\\theta\\,s\\big)\\,e^{-s/\\tau_r},
+
+which lets a rotation that has started carry on and brings it back smoothly.
+The seed's first-order reference, r(t+k) = α·r(t+k−1) + (1 − α)·w from
+r(t) = θ, starts at rest instead: it stops a rotating trunk at once. Measured
+on COMAN pushed at the pelvis, that stopping torque's reaction on the legs
+moved the ZMP 5 cm the wrong way at the push's onset, and the controller fell
+under pushes the standing posture survived (capacity 0.85 of the open
+loop's); with τ_r = 0.3 s it is 1.00–1.04 of it at the pelvis and
+1.02–1.17 at the neck. ``return_time_s = None`` restores the seed's form.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
+from numpy.typing import NDArray
 
 from poise.control.base import RobotInfo, Stabilizer
+from poise.control.plan import ReferencePlan
 from poise.epsac import DisturbanceModel, Epsac, QpStatus
-from poise.models import double_integrator_model, next_reference
+from poise.models import double_integrator_model
 from poise.robot.estimator import RobotState
 from poise.robot.ik import BodyReference
+
+FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
 class AttitudeParams:
-    """Settings of the attitude controller (one set for every scenario).
+    """Settings of the attitude loops (one set for every scenario and robot).
 
     Attributes:
         n1, n2, nu: horizons; (1, 20, 3) at 5 ms is the authors' own
             configuration (their gain files, see reference/epsac.md).
-        alpha: reference smoothing: at α = 0.995 the reference returns upright
-            with a time constant of −Ts/ln α ≈ 1 s, so the trunk yields to a push
-            like a free body and comes back softly (α = 0.95, 0.1 s, held the
-            trunk so stiffly that the paper's neck push toppled the robot backward
-            on the rebound).
+        return_time_s: τ_r of the free-body reference (see the module
+            docstring), or None for the seed's first-order reference with ``alpha``.
+        alpha: the first-order reference's smoothing (used when
+            ``return_time_s`` is None): at α = 0.995 it returns upright with a
+            time constant of −Ts/ln α ≈ 1 s.
         robust: strength of the SVD extension.
         cutoff_hz: the seed's disturbance filter, C = 1 − e^{−2π f_c Ts} q⁻¹.
         max_acceleration_rad_s2: angular acceleration bound.
         max_angle_rad: the torso reference is held within ±this of upright
             (0.5 rad ≈ 29°, within the hip joints' range with the knees bent).
+        input_disturbance_hz: cut-off of EPSAC's input-disturbance estimate
+            (:mod:`poise.epsac.controller`): the integral action that holds the
+            trunk against a lasting torque; None for none.
+        reference_time_constant_s: τ of the torso's reference plan (0: from the
+            measured state, the seed's rule).
+        max_lead_rad: the plan's anti-windup bound (rad).
     """
 
     n1: int = 1
     n2: int = 20
     nu: int = 3
+    return_time_s: float | None = 0.3
     alpha: float = 0.995
     robust: float = 1.0
     cutoff_hz: float = 5.0
     max_acceleration_rad_s2: float = 60.0
     max_angle_rad: float = 0.5
+    input_disturbance_hz: float | None = None
+    reference_time_constant_s: float = 0.0
+    max_lead_rad: float = math.inf
 
 
 class AttitudeAxis:
@@ -58,13 +92,22 @@ class AttitudeAxis:
     def __init__(self, params: AttitudeParams, ts: float) -> None:
         limit = params.max_acceleration_rad_s2
         self.params = params
+        free_body = params.return_time_s is not None
         self.mpc = Epsac(double_integrator_model(ts), n1=params.n1, n2=params.n2, nu=params.nu,
-                         alpha=params.alpha, robust=params.robust, u_min=-limit, u_max=limit,
-                         disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts))
+                         alpha=0.0 if free_body else params.alpha, robust=params.robust,
+                         u_min=-limit, u_max=limit, disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts),
+                         input_disturbance_hz=params.input_disturbance_hz)
+        self._ahead_s = np.arange(1, params.n2 + 1) * ts  # s of r(t+s), s = Ts … N2·Ts
 
     def acceleration(self, angle: float, rate: float, target: float) -> float:
         """The angular acceleration to apply now (rad/s²)."""
-        return self.mpc.step(angle, target, state=(angle, rate))
+        tau = self.params.return_time_s
+        if tau is None:
+            return self.mpc.step(angle, target, state=(angle, rate))
+        s = self._ahead_s
+        decay = np.exp(-s / tau)
+        setpoint = target + ((angle - target) * (1.0 + s / tau) + rate * s) * decay
+        return self.mpc.step(angle, setpoint, state=(angle, rate))
 
     @property
     def infeasible(self) -> bool:
@@ -87,27 +130,29 @@ class AttitudeController(Stabilizer):
         return cls(replace(AttitudeParams(), robust=strength))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
-        self.axes = [AttitudeAxis(self.params, info.ts) for _ in range(2)]
+        p = self.params
+        self.axes = [AttitudeAxis(p, info.ts) for _ in range(2)]
         self.targets = (info.standing_torso_pitch_rad, info.standing_torso_roll_rad)
+        self.torso_plan = ReferencePlan(p.reference_time_constant_s, info.ts, p.max_lead_rad)
 
-    def torso_motion(self, state: RobotState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def torso_motion(self, state: RobotState) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(angle, rate, acceleration) references of (pitch, roll) for the next period."""
-        measured = ((state.torso_pitch_rad, state.torso_pitch_rate_rad_s),
-                    (state.torso_roll_rad, state.torso_roll_rate_rad_s))
-        angle, rate, acceleration = np.zeros(2), np.zeros(2), np.zeros(2)
+        angles = np.array([state.torso_pitch_rad, state.torso_roll_rad])
+        rates = np.array([state.torso_pitch_rate_rad_s, state.torso_roll_rate_rad_s])
+        acceleration = np.array([axis.acceleration(float(angles[k]), float(rates[k]), self.targets[k])
+                                 for k, axis in enumerate(self.axes)])
+        angle, rate = self.torso_plan.step(angles, rates, acceleration)
         limit = self.params.max_angle_rad
-        for k, (axis, (theta, omega), target) in enumerate(zip(self.axes, measured, self.targets)):
-            a = axis.acceleration(theta, omega, target)
-            angle[k], rate[k] = next_reference(theta, omega, a, self.info.ts)
-            angle[k] = float(np.clip(angle[k], target - limit, target + limit))
-            acceleration[k] = a
+        targets = np.asarray(self.targets)
+        angle = np.clip(angle, targets - limit, targets + limit)
         self.infeasible_samples += any(axis.infeasible for axis in self.axes)
         return angle, rate, acceleration
 
     def _step(self, state: RobotState) -> BodyReference:
         angle, rate, acceleration = self.torso_motion(state)
         return BodyReference(
-            self.info.standing_pelvis_m.copy(), angle[0], angle[1],
-            torso_pitch_rate_rad_s=rate[0], torso_roll_rate_rad_s=rate[1],
-            torso_pitch_acceleration_rad_s2=acceleration[0], torso_roll_acceleration_rad_s2=acceleration[1],
+            self.info.standing_pelvis_m.copy(), float(angle[0]), float(angle[1]),
+            torso_pitch_rate_rad_s=float(rate[0]), torso_roll_rate_rad_s=float(rate[1]),
+            torso_pitch_acceleration_rad_s2=float(acceleration[0]),
+            torso_roll_acceleration_rad_s2=float(acceleration[1]),
         )

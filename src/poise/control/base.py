@@ -9,6 +9,7 @@ know of the robot is in :class:`RobotInfo`.
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import ClassVar
@@ -16,7 +17,7 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.models import next_reference
+from poise.control.plan import ReferencePlan
 from poise.robot.estimator import RobotState
 from poise.robot.ik import BodyReference
 
@@ -39,6 +40,11 @@ class RobotInfo:
         support_polygon_m: (k, 2) double-support polygon standing.
         sole_x_m, sole_y_m: one sole's extent about its sole site (m).
         ft_height_m: F/T sensor height above the sole.
+        com_per_pelvis: (2,) how far the whole-body CoM moves, in x and y, per
+            metre the pelvis moves with the feet and the torso orientation held
+            (∂c/∂p_pelvis, dimensionless, < 1: the legs move less than the hips;
+            0.75 on COMAN). The paper places the CoM at the hip; its three-mass
+            model says (U_B + L_B)/m ≈ 0.71.
         ts: control period (s).
     """
 
@@ -54,6 +60,7 @@ class RobotInfo:
     sole_x_m: tuple[float, float]
     sole_y_m: tuple[float, float]
     ft_height_m: float
+    com_per_pelvis: FloatArray
     ts: float
 
 
@@ -77,6 +84,8 @@ class Stabilizer(ABC):
         self._last: BodyReference | None = None
         self._box_of: FloatArray | None = None
         self._box = np.zeros((2, 2))
+        #: The CoM reference's plan (x, y); a subclass sets its time constant in ``_start``.
+        self.com_plan = ReferencePlan(0.0, 0.005, math.inf)
 
     @classmethod
     def with_robust_strength(cls, strength: float) -> "Stabilizer":
@@ -91,6 +100,7 @@ class Stabilizer(ABC):
         self.info = info
         self.infeasible_samples = 0
         self.fault_samples = 0
+        self.com_plan = ReferencePlan(0.0, info.ts, math.inf)
         self._start(state, info)
         self._last = self._step(state)
         return self._last
@@ -130,20 +140,42 @@ class Stabilizer(ABC):
     def com_reference(self, state: RobotState, acceleration: FloatArray) -> BodyReference:
         """The pelvis reference that moves the CoM at ``acceleration`` (x, y) from its measured state.
 
-        The next CoM reference is one double-integrator step from the measured
-        state (:func:`poise.models.next_reference`); the pelvis follows the CoM's
-        displacement one for one at its standing height, the torso upright.
+        The next CoM reference is one double-integrator step of the CoM plan
+        (:meth:`com_step`); the pelvis makes that step at its standing height,
+        the torso upright (:meth:`pelvis_motion`).
         """
         assert self.info is not None
-        step, velocity = com_step(state, acceleration, self.info.ts)
-        pelvis = state.pelvis_position_m.copy()
-        pelvis[:2] += step
-        pelvis[2] = self.info.standing_pelvis_m[2]
+        step, velocity = self.com_step(state, acceleration)
+        pelvis, pelvis_velocity, pelvis_acceleration = self.pelvis_motion(state, step, velocity, acceleration)
         return BodyReference(
             pelvis, self.info.standing_torso_pitch_rad, self.info.standing_torso_roll_rad,
-            pelvis_velocity_m_s=np.array([velocity[0], velocity[1], 0.0]),
-            pelvis_acceleration_m_s2=np.array([float(acceleration[0]), float(acceleration[1]), 0.0]),
+            pelvis_velocity_m_s=pelvis_velocity, pelvis_acceleration_m_s2=pelvis_acceleration,
         )
+
+    def com_step(self, state: RobotState, acceleration: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(c_ref − c, ċ_ref) in x and y: the CoM plan's next step under ``acceleration`` (m, m/s)."""
+        position, velocity = self.com_plan.step(state.com_m[:2], state.com_velocity_m_s[:2], acceleration)
+        return position - state.com_m[:2], velocity
+
+    def pelvis_motion(self, state: RobotState, com_step_m: FloatArray, com_velocity_m_s: FloatArray,
+                      com_acceleration_m_s2: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The pelvis (position, velocity, acceleration), (3,) each, that move the CoM as asked.
+
+        The paper places the CoM at the hip; the legs, whose feet stay put,
+        follow the hips only in part, so the pelvis moves by the CoM's step
+        over ``info.com_per_pelvis`` (κ = ∂c/∂p_pelvis), at its standing height:
+        p_ref = p + Δc/κ, ṗ_ref = ċ_ref/κ, p̈_ref = c̈/κ.
+        """
+        assert self.info is not None
+        kappa = self.info.com_per_pelvis
+        pelvis = state.pelvis_position_m.copy()
+        pelvis[:2] += com_step_m / kappa
+        pelvis[2] = self.info.standing_pelvis_m[2]
+        velocity = np.zeros(3)
+        velocity[:2] = com_velocity_m_s / kappa
+        acceleration = np.zeros(3)
+        acceleration[:2] = np.asarray(com_acceleration_m_s2, dtype=float) / kappa
+        return pelvis, velocity, acceleration
 
     def standing_reference(self) -> BodyReference:
         """The standing posture's reference."""
@@ -154,12 +186,3 @@ class Stabilizer(ABC):
             torso_roll_rad=self.info.standing_torso_roll_rad,
         )
 
-
-def com_step(state: RobotState, acceleration: FloatArray, ts: float) -> tuple[FloatArray, FloatArray]:
-    """(c_ref − c, ċ_ref) in x and y after one period at ``acceleration`` from the measured CoM."""
-    step, velocity = np.zeros(2), np.zeros(2)
-    for k in range(2):
-        c, v = float(state.com_m[k]), float(state.com_velocity_m_s[k])
-        position, velocity[k] = next_reference(c, v, float(acceleration[k]), ts)
-        step[k] = position - c
-    return step, velocity

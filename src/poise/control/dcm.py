@@ -28,11 +28,11 @@ recoverable as long as it is inside; the CoM acceleration is the LIPM's
 
     \\ddot c = \\omega^2 (c - p_d),
 
-and, as in the ZMP controller, it makes the next CoM reference by one exact
-step from the measured state (:func:`poise.models.next_reference`), with its
-velocity and acceleration in the reference so the compliant servos carry the
-motion's torques. The pelvis follows the CoM's step one for one at its
-standing height; the torso is held upright. No QP is solved: the saturation is
+and, as in the ZMP controller, it moves the CoM plan
+(:class:`poise.control.plan.ReferencePlan`), with its velocity and
+acceleration in the reference so the compliant servos carry the motion's
+torques. The pelvis makes the plan's step at its standing height
+(:meth:`poise.control.base.Stabilizer.pelvis_motion`); the torso is held upright. No QP is solved: the saturation is
 always feasible, and ``infeasible_samples`` stays 0.
 """
 
@@ -45,7 +45,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from poise.control.base import GRAVITY_M_S2, RobotInfo, Stabilizer
-
+from poise.control.plan import ReferencePlan
 from poise.robot.estimator import RobotState
 from poise.robot.ik import BodyReference
 
@@ -57,8 +57,12 @@ class DcmParams:
     """Settings of the DCM stabilizer (one set for every scenario).
 
     Attributes:
-        dcm_gain: k_ξ (dimensionless). 1 returns the capture point with the
-            time constant 1/ω ≈ 0.22 s and makes the closed loop
+        dcm_gain: k_ξ (dimensionless). 3 returns the capture point with the
+            time constant 1/(3ω) ≈ 75 ms: measured on COMAN against 1 and 2,
+            it kept the impulse capacity at least the standing posture's in
+            every direction tried (neck and pelvis), where 1 lost up to 11 %
+            (with the plan's τ = 0). k_ξ = 1 would return it with the
+            time constant 1/ω ≈ 0.22 s and make the closed loop
             c̈ = −ω²(c − ξ_ref) − 2ω·ċ, a critically damped pair of poles at −ω:
             the mirror image of the ZMP output's unstable zero at +ω, which is
             where the LQR that minimises the ZMP error places them (see
@@ -67,11 +71,16 @@ class DcmParams:
             acceleration ω(k(ξ_ref − ξ) − ċ)); k_ξ = k/ω, so k_ξ = 1 is
             k ≈ 4.5 s⁻¹ on COMAN (z_c = 0.49 m).
         margin_m: the desired ZMP is kept this far inside the support
-            polygon's bounding box (1 cm, as the ZMP controller).
+            polygon's bounding box (0, as the ZMP controller: the edge is
+            where the standing posture itself rocks).
+        reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`).
+        max_com_lead_m: the plan's anti-windup bound (m).
     """
 
-    dcm_gain: float = 1.0
-    margin_m: float = 0.01
+    dcm_gain: float = 3.0
+    margin_m: float = 0.0
+    reference_time_constant_s: float = 0.1
+    max_com_lead_m: float = 0.02
 
 
 class DcmStabilizer(Stabilizer):
@@ -89,6 +98,7 @@ class DcmStabilizer(Stabilizer):
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
         self.omega = math.sqrt(GRAVITY_M_S2 / info.com_height_m)
+        self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m)
         self.capture_point_ref_m = state.com_m[:2].copy()  # at rest ξ = c
         self.capture_point_m = self.capture_point_ref_m.copy()
         self.desired_zmp_m = self.capture_point_ref_m.copy()

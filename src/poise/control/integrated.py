@@ -7,9 +7,17 @@ torso's rotation causes as a disturbance and fights it. I adds the
 three-mass compensation of the seed's equation (16): the hip moves by
 Δr = −U_B/(U_B + L_B)·(R − I)·r_com so that the upper body's rotation leaves
 the CoM of pelvis and upper body where it was, and the two controllers are
-decoupled. Because each reference is made from the measured state, the hip
+decoupled. Because each reference starts from the measured state, the hip
 moves by the change of Δr from the measured to the reference torso
 orientation, with its velocity and acceleration (d/dt of R·r_com = ω × R·r_com).
+
+The attitude loops of I and NI (:data:`INTEGRATED_ATTITUDE`) differ from the
+attitude controller's own: the seed's first-order reference (α = 0.995), a
+torso plan with τ = 0.1 s and a 2 Hz input-disturbance estimate. Measured on
+COMAN, the free-body reference of the attitude controller let the trunk swing
+forward 25–33° while the ZMP loop held the 73 N push of Fig. 4 at the pelvis,
+and the robot fell; with these settings it holds that push with the CoM
+within 1 cm.
 """
 
 from __future__ import annotations
@@ -29,6 +37,10 @@ from poise.robot.ik import BodyReference, rotation_from_pitch_roll
 
 FloatArray = NDArray[np.float64]
 
+#: The attitude loops' settings inside I and NI (see the module docstring).
+INTEGRATED_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, input_disturbance_hz=2.0,
+                                     reference_time_constant_s=0.1, max_lead_rad=0.1)
+
 
 class IntegratedNoCompensation(Stabilizer):
     """The seed's NI: the ZMP and attitude controllers at once, uncoupled."""
@@ -39,12 +51,12 @@ class IntegratedNoCompensation(Stabilizer):
     def __init__(self, zmp: ZmpParams | None = None, attitude: AttitudeParams | None = None) -> None:
         super().__init__()
         self.zmp = ZmpController(zmp)
-        self.attitude = AttitudeController(attitude)
+        self.attitude = AttitudeController(attitude or INTEGRATED_ATTITUDE)
 
     @classmethod
     def with_robust_strength(cls, strength: float) -> "IntegratedNoCompensation":
         """Default parameters but the SVD extension's strength in all four loops."""
-        return cls(zmp=replace(ZmpParams(), robust=strength), attitude=replace(AttitudeParams(), robust=strength))
+        return cls(zmp=replace(ZmpParams(), robust=strength), attitude=replace(INTEGRATED_ATTITUDE, robust=strength))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
         for part in (self.zmp, self.attitude):
@@ -56,11 +68,7 @@ class IntegratedNoCompensation(Stabilizer):
         step, velocity, acceleration = self.zmp.com_motion(state)
         angle, rate, angular_acceleration = self.attitude.torso_motion(state)
         self.infeasible_samples += self.zmp.infeasible_samples + self.attitude.infeasible_samples > before
-        pelvis = state.pelvis_position_m.copy()
-        pelvis[:2] += step
-        pelvis[2] = self.info.standing_pelvis_m[2]
-        pelvis_velocity = np.array([velocity[0], velocity[1], 0.0])
-        pelvis_acceleration = np.array([acceleration[0], acceleration[1], 0.0])
+        pelvis, pelvis_velocity, pelvis_acceleration = self.pelvis_motion(state, step, velocity, acceleration)
         if self.compensate:
             shift, shift_velocity, shift_acceleration = self._compensation(state, angle, rate, angular_acceleration)
             pelvis += shift

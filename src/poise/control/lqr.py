@@ -30,10 +30,9 @@ found once, at reset, by iterating the Riccati recursion from P = Q_x until it
 stops changing (numpy only). The acceleration is then clipped so that the ZMP
 it makes stays in the support polygon's bounding box less a margin, the
 seed's equation 14: c̈ ∈ [(c − p_max)·g/z_c, (c − p_min)·g/z_c]. As in the ZMP
-controller, it makes the next CoM reference by one exact step from the
-measured state (:func:`poise.models.next_reference`), with its velocity and
-acceleration in the reference; the pelvis follows the CoM's step one for one
-at its standing height and the torso is held upright. No QP is solved (the
+controller, it moves the CoM plan (:class:`poise.control.plan.ReferencePlan`),
+with its velocity and acceleration in the reference; the pelvis makes the
+plan's step at its standing height and the torso is held upright. No QP is solved (the
 clipping interval is never empty): ``infeasible_samples`` stays 0.
 """
 
@@ -45,6 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from poise.control.base import GRAVITY_M_S2, RobotInfo, Stabilizer
+from poise.control.plan import ReferencePlan
 from poise.models import cart_table_model
 from poise.robot.estimator import RobotState
 from poise.robot.ik import BodyReference
@@ -113,7 +113,9 @@ class LqrParams:
             of the ZMP output's unstable zero), where the DCM law with
             k_ξ = 1 puts them. R = 1e-3 moves them to −4.0 ± 1.2j.
         margin_m: the ZMP is kept this far inside the polygon's bounding box
-            (1 cm, as the ZMP controller).
+            (0, as the ZMP controller).
+        reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`).
+        max_com_lead_m: the plan's anti-windup bound (m).
         tolerance: relative convergence threshold of the Riccati recursion.
         max_iterations: its budget (it takes ~10³ at Ts = 5 ms: P converges as
             λ^{2k}, |λ| = e^{−4.4·Ts} ≈ 0.978).
@@ -122,7 +124,9 @@ class LqrParams:
     zmp_weight: float = 1.0
     com_weight: float = 0.01
     input_weight: float = 1e-4
-    margin_m: float = 0.01
+    margin_m: float = 0.0
+    reference_time_constant_s: float = 0.1
+    max_com_lead_m: float = 0.02
     tolerance: float = 1e-12
     max_iterations: int = 100_000
 
@@ -152,6 +156,7 @@ class LqrStabilizer(Stabilizer):
             model.a, model.b, self.state_weight, self.input_weight, self.cross_weight,
             tolerance=p.tolerance, max_iterations=p.max_iterations)
         self._g_over_z = GRAVITY_M_S2 / info.com_height_m
+        self.com_plan = ReferencePlan(p.reference_time_constant_s, info.ts, p.max_com_lead_m)
         self.target = state.com_m[:2].copy()
         self.zmp_command_m = self.target.copy()
 

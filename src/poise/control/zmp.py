@@ -1,26 +1,39 @@
 """`zmp`: the ZMP-based CoM controller (the seed's section III-A), on both horizontal axes.
 
-Each axis is robust EPSAC on the cart-table model (input the CoM
-acceleration, output the ZMP p = c − (z_c/g)·c̈), realigned every period to
-the estimated CoM position and velocity, with the ZMP measured by the ankle
-F/T sensors as its output and the ZMP at rest (the standing CoM's ground
-projection) as its set point.
-The QP keeps the predicted ZMP inside the support polygon, less a margin,
-over the whole horizon (the seed's equation 14 is that bound at the current
-sample). The acceleration it applies makes the next CoM reference from the
-measured state; the pelvis follows the CoM's displacement one for one (the
-seed: "the CoM is located at the hip x, y axes"), at its standing height,
-with the torso held upright (:meth:`poise.control.base.Stabilizer.com_reference`).
+Each axis is EPSAC on the cart-table model (input the CoM acceleration,
+output the ZMP p = c − (z_c/g)·c̈), realigned every period to the estimated
+CoM position and velocity, with the ZMP at rest (the standing CoM's ground
+projection) as its set point. The QP keeps the predicted ZMP inside the
+support polygon over the whole horizon (the seed's equation 14 is that bound
+at the current sample). The acceleration it applies moves the CoM plan
+(:class:`poise.control.plan.ReferencePlan`); the pelvis makes the plan's
+step (the seed: "the CoM is located at the hip x, y axes", with the legs'
+share: :meth:`poise.control.base.Stabilizer.pelvis_motion`), at its standing
+height, the torso held upright.
+
+Which ZMP is the output (``zmp_feedback``): the seed's simulator had stiff
+joints that realise the commanded CoM motion, so a push shows as a measured
+ZMP the cart-table does not explain, and EPSAC's disturbance model takes it
+(``"measured"``). COMAN's series-elastic joints are driven by the torque of
+the commanded motion (:mod:`poise.robot.servo`): the ankles then make the
+commanded ZMP and a push shows in the CoM state instead, while the measured
+ZMP's excess is the joints' own springs pulling toward the plan. Fed back,
+EPSAC read that spring as a disturbance and cancelled it by accelerating the
+CoM with the push (measured: the 73 N pelvis push of Fig. 4 then toppled the
+robot); ``"model"`` predicts the ZMP from the realigned state and the applied
+acceleration alone.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.control.base import RobotInfo, Stabilizer, com_step
+from poise.control.base import RobotInfo, Stabilizer
+from poise.control.plan import ReferencePlan
 from poise.epsac import DisturbanceModel, Epsac, QpStatus
 from poise.models import cart_table_model
 from poise.robot.estimator import RobotState
@@ -31,7 +44,7 @@ FloatArray = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class ZmpParams:
-    """Settings of the ZMP controller (one set for every scenario).
+    """Settings of the ZMP controller (one set for every scenario and robot).
 
     Attributes:
         n1: first prediction step; 0 bounds the current ZMP, which the
@@ -41,27 +54,41 @@ class ZmpParams:
             cart-table diverges at N2 = 40).
         nu: free moves; 10 gives the QP room to hold the ZMP on a bound.
         alpha: reference smoothing towards the set point.
-        robust: strength of the SVD extension.
-        cutoff_hz: the disturbance filter C = 1 − e^{−2π f_c Ts} q⁻¹ (the seed's
-            5 Hz, as for the attitude controller): the mismatch between the
-            measured ZMP and the cart-table's includes a push's own moment,
-            which an integrating model would take for a lasting offset.
-        margin_m: the ZMP is kept this far inside the polygon's edges.
+        robust: strength of the SVD extension. 0: with N1 = 0 and the
+            cart-table's feedthrough the documented rule raises every σ to ≈ σ1
+            (cond(G_c) ≈ 1), which cuts the first move's gain 6× (56.6 → 9.4);
+            measured on COMAN, that made the loop too slow for a push near the
+            ankle's capacity (the open loop survived pushes it fell under) and
+            for the 73 N soft push.
+        cutoff_hz: the output disturbance filter C = 1 − e^{−2π f_c Ts} q⁻¹
+            (the seed's 5 Hz), used with ``zmp_feedback = "measured"``.
+        margin_m: the ZMP is kept this far inside the polygon's edges. 0: the
+            standing posture rocks on the very edge of its feet, and a margin
+            cost the controller that much of the foot (1 cm of COMAN's 7 cm
+            heel is 14 % of its backward capacity).
         max_acceleration_m_s2: CoM acceleration bound (|c̈| ≤ 0.5 g).
+        zmp_feedback: ``"model"`` or ``"measured"`` (see the module docstring).
+        reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`);
+            0.25 s measured best over τ ∈ {0, 0.1, 0.25} for the impulse
+            capacity at the neck and the pelvis and the soft push.
+        max_com_lead_m: the plan's anti-windup bound (m).
     """
 
     n1: int = 0
     n2: int = 100
     nu: int = 10
     alpha: float = 0.9
-    robust: float = 1.0
+    robust: float = 0.0
     cutoff_hz: float = 5.0
-    margin_m: float = 0.01
+    margin_m: float = 0.0
     max_acceleration_m_s2: float = 5.0
+    zmp_feedback: Literal["model", "measured"] = "model"
+    reference_time_constant_s: float = 0.25
+    max_com_lead_m: float = 0.02
 
 
 class ZmpAxis:
-    """Robust EPSAC for the CoM along one horizontal axis."""
+    """EPSAC for the CoM along one horizontal axis."""
 
     def __init__(self, params: ZmpParams, com_height_m: float, ts: float) -> None:
         self.params = params
@@ -79,6 +106,10 @@ class ZmpAxis:
                      target: float) -> float:
         """The CoM acceleration to apply now (m/s²)."""
         return self.mpc.step(zmp, target, state=(com, com_velocity), y_min=zmp_min, y_max=zmp_max)
+
+    def model_zmp(self, com: float) -> float:
+        """The cart-table's ZMP now, c − (z_c/g)·u(t−1) (m): the output with ``zmp_feedback = "model"``."""
+        return com + float(self.mpc.plant.d) * self.mpc.u_last
 
     @property
     def infeasible(self) -> bool:
@@ -104,6 +135,7 @@ class ZmpController(Stabilizer):
         self.axes = [ZmpAxis(self.params, info.com_height_m, info.ts) for _ in range(2)]
         for axis in self.axes:
             axis.reset()
+        self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m)
         # The ZMP reference is where the robot stands, the CoM's ground projection
         # at rest (reference/epsac.md: "the support-polygon centre (or a ZMP reference)").
         # The centre of COMAN's feet is 3 cm ahead of the ankles: standing there cost
@@ -113,13 +145,14 @@ class ZmpController(Stabilizer):
     def com_motion(self, state: RobotState) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(c_ref − c, ċ_ref, c̈) in x and y: the CoM's next step, velocity and acceleration."""
         box = self.zmp_box(state, self.params.margin_m)
-        zmp = state.zmp_m if np.isfinite(state.zmp_m).all() else state.com_m[:2]
+        measured = self.params.zmp_feedback == "measured" and np.isfinite(state.zmp_m).all()
         acceleration = np.zeros(2)
         for k, axis in enumerate(self.axes):
-            acceleration[k] = axis.acceleration(state.com_m[k], state.com_velocity_m_s[k], zmp[k],
-                                                box[0, k], box[1, k], self.target[k])
+            com, velocity = float(state.com_m[k]), float(state.com_velocity_m_s[k])
+            zmp = float(state.zmp_m[k]) if measured else axis.model_zmp(com)
+            acceleration[k] = axis.acceleration(com, velocity, zmp, box[0, k], box[1, k], self.target[k])
         self.infeasible_samples += any(axis.infeasible for axis in self.axes)
-        step, velocity = com_step(state, acceleration, self.info.ts)
+        step, velocity = self.com_step(state, acceleration)
         return step, velocity, acceleration
 
     def _step(self, state: RobotState) -> BodyReference:

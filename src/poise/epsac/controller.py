@@ -16,6 +16,23 @@ The internal model is an independent (parallel) model driven by the applied
 inputs. A caller that measures the plant's state can pass it to :meth:`Epsac.step`
 (``state=``): the model is then realigned to it before predicting, which is
 how poise's balance controllers use their IMU and CoM estimates.
+
+Realigned to a measured state, a model without feedthrough explains its
+output exactly (n(t) = y − C x = 0), so the output disturbance model sees
+nothing of a force that keeps acting on the plant. With
+``input_disturbance_hz`` set, the controller also estimates such a force as
+an input disturbance d: the part of the state's change the applied input does
+not explain,
+
+.. math::
+
+    d_{raw}(t) = \\frac{B^T\\,(x(t) - A\\,x(t-1) - B\\,u(t-1))}{B^T B},
+    \\qquad \\hat d \\leftarrow \\hat d + (1 - a)(d_{raw} - \\hat d),
+    \\quad a = e^{-2\\pi f_d T_s},
+
+and predicts it held over the horizon, acting on the state like the input
+but not through the feedthrough: Ȳ gains (g_k − D)·d̂. The optimum then
+cancels a lasting d̂ (u → −d̂), the integral action the realignment removed.
 """
 
 from __future__ import annotations
@@ -93,7 +110,7 @@ class EpsacStep:
 
 @dataclass(frozen=True, eq=False)
 class _LinearMaps:
-    """Everything a sample computes is linear in z = [y, w, u(t−1), x(t), history(t−1)].
+    """Everything a sample computes is linear in z = [y, w, u(t−1), x(t), history(t−1), d̂].
 
     Attributes:
         mismatch: n(t) = mismatch @ z.
@@ -161,6 +178,9 @@ class Epsac:
         u_min, u_max: input bounds (scalar or one per move), None for none.
         y_min, y_max: output bounds (scalar or one per row k = N1 … N2), None for
             none. They constrain the nominal prediction Ȳ + G·U (see ``y_model``).
+        input_disturbance_hz: cut-off (Hz) of the input-disturbance estimate d̂
+            made from the realigned states (see the module docstring); None for
+            none. It needs ``state=`` at every step.
     """
 
     def __init__(
@@ -177,6 +197,7 @@ class Epsac:
         u_max: ArrayLike | None = None,
         y_min: ArrayLike | None = None,
         y_max: ArrayLike | None = None,
+        input_disturbance_hz: float | None = None,
     ) -> None:
         require_int_range("n1", n1, 0)
         require_int_range("n2", n2, max(n1, 1))
@@ -188,8 +209,14 @@ class Epsac:
         strength = float(robust)
         if not (0.0 <= strength <= 1.0):
             raise ValueError(f"robust must be a bool or a strength in [0, 1]; got {robust!r}")
+        if input_disturbance_hz is not None and not (math.isfinite(input_disturbance_hz) and input_disturbance_hz > 0):
+            raise ValueError(f"input_disturbance_hz must be None or a finite frequency > 0 Hz; got {input_disturbance_hz!r}")
         self.plant = plant
         self.n1, self.n2, self.nu = n1, n2, nu
+        self.input_disturbance_hz = input_disturbance_hz
+        self._d_gain = 0.0 if input_disturbance_hz is None else 1.0 - math.exp(-2.0 * math.pi * input_disturbance_hz * plant.ts)
+        b = plant.b
+        self._b_pinv = b / float(b @ b) if float(b @ b) > 0.0 else np.zeros_like(b)
         self.disturbance = disturbance if disturbance is not None else DisturbanceModel.integrator()
         self.alpha = float(alpha)
         self.weight = float(weight)
@@ -246,6 +273,11 @@ class Epsac:
         return self._history.copy()
 
     @property
+    def input_disturbance(self) -> float:
+        """d̂, the estimated input disturbance (the input's unit), 0 when not estimated."""
+        return self._d_hat
+
+    @property
     def u_last(self) -> float:
         """The last applied input u(t−1)."""
         return self._u
@@ -258,14 +290,16 @@ class Epsac:
         self._u = float(u)
         self._x = x.copy()
         self._history = self.disturbance.initial_history()
+        self._d_hat = 0.0
+        self._x_measured: FloatArray | None = None  # the last realigned state, for d̂
         self.last = None
 
     def _linear_maps(self, gain: FloatArray) -> _LinearMaps:
         """Fold the mismatch, the history update, Ȳ, R and U* into matrices on z."""
         plant, predictor = self.plant, self.predictor
         nx, nh = plant.order, self.disturbance.history_size
-        size = 3 + nx + nh
-        y_col, w_col, u_col, x_cols, h_cols = 0, 1, 2, slice(3, 3 + nx), slice(3 + nx, size)
+        size = 4 + nx + nh
+        y_col, w_col, u_col, x_cols, h_cols, d_col = 0, 1, 2, slice(3, 3 + nx), slice(3 + nx, size - 1), size - 1
         mismatch = np.zeros(size)
         mismatch[y_col], mismatch[u_col], mismatch[x_cols] = 1.0, -plant.d, -plant.c
         transition, innovation = self.disturbance.update_matrices()
@@ -274,6 +308,7 @@ class Epsac:
         y_base = predictor.noise_rows @ history
         y_base[:, x_cols] += predictor.state_rows
         y_base[:, u_col] += predictor.held_input
+        y_base[:, d_col] += predictor.held_input - plant.d  # d̂ held, through the state only
         # r(t+k|t) = α^k y(t) + Σ_{m=1..k} α^(k−m) (1−α) w(t+m), rows k = N1 … N2.
         steps = predictor.steps
         from_y = self.alpha ** steps.astype(float)
@@ -346,6 +381,13 @@ class Epsac:
         else:
             x = np.asarray(state, dtype=float).reshape(self.plant.order)
             require_finite("state", x)
+        d_hat = self._d_hat
+        if self._d_gain > 0.0 and state is not None:
+            previous = self._x_measured
+            if previous is not None:
+                plant = self.plant
+                raw = float(self._b_pinv @ (x - plant.a @ previous - plant.b * self._u))
+                d_hat += self._d_gain * (raw - d_hat)
         bounded, lower, upper = self._bounded, self._lower, self._upper
         if u_min is not None or u_max is not None or y_min is not None or y_max is not None:
             lower, upper, bounded = self._lower_now, self._upper_now, True
@@ -360,7 +402,7 @@ class Epsac:
 
         maps = self._maps
         u_base = self._u
-        z = np.concatenate(((float(y_measured), w_now, u_base), x, self._history))
+        z = np.concatenate(((float(y_measured), w_now, u_base), x, self._history, (d_hat,)))
         du = maps.moves @ z
         setpoint_term = None
         if trajectory is not None:
@@ -383,7 +425,10 @@ class Epsac:
         u_now = u_base + float(du[0])
         plant = self.plant
         self._history = maps.history @ z
-        self._x = plant.a @ x + plant.b * u_now
+        self._x = plant.a @ x + plant.b * (u_now + d_hat)
+        self._d_hat = d_hat
+        if state is not None:
+            self._x_measured = x.copy()
         self._u = u_now
         self.last = EpsacStep(u_now, u_base, du, status, z, maps, setpoint_term)
         return u_now

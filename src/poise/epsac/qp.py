@@ -19,7 +19,12 @@ saturates the input in the direction that helps most.
 
 Rows of A that are zero, or negligible next to the others (outputs no move can change, such as the current
 output of a plant without feedthrough when N1 = 0) are left out of the
-solver; if their bound is already violated the sample is infeasible.
+solver; if their bound is already violated the sample is infeasible. A
+solution DAQP calls optimal is checked against every output bound: a row
+scarcely larger than negligible (found by the property tests: a feedthrough
+of 1e-12 against a bound it could only meet with an input of 1e11) can pass
+DAQP's tolerance while the bound is missed by far, and then the sample is
+infeasible too.
 """
 
 from __future__ import annotations
@@ -105,7 +110,7 @@ class HorizonQP:
         lower = np.maximum(lower, -1e30)
         self._hard.update(f=linear, bupper=upper, blower=lower)
         moves, _, flag, _ = self._hard.solve()
-        if flag == _DAQP_OPTIMAL:
+        if flag == _DAQP_OPTIMAL and self._meets_output_bounds(moves, lower, upper):
             status = QpStatus.INFEASIBLE if fixed_violated else QpStatus.CONSTRAINED
             return QpSolution(self._within_input_bounds(moves, lower, upper), status)
         self._soft.update(f=linear, bupper=upper, blower=lower)
@@ -115,6 +120,13 @@ class HorizonQP:
             # ill-conditioned horizon): the closed-form optimum, held to the input bounds.
             moves = np.linalg.solve(self._hessian, -linear)
         return QpSolution(self._within_input_bounds(moves, lower, upper), QpStatus.INFEASIBLE)
+
+    def _meets_output_bounds(self, moves: FloatArray, lower: FloatArray, upper: FloatArray) -> bool:
+        """Whether A·U is within the output bounds, to the solver's tolerance scaled by each row."""
+        outputs = self._a @ moves
+        slack = _PRIMAL_TOL * (1.0 + np.abs(self._a).sum(axis=1) * (1.0 + np.abs(moves).max(initial=0.0)))
+        nu = self._nu
+        return bool(np.all(outputs <= upper[nu:] + slack) and np.all(outputs >= lower[nu:] - slack))
 
     def _within_input_bounds(self, moves: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
         """The solver's moves with its tolerance-sized excursions (~1e-8) past the

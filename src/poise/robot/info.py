@@ -8,7 +8,39 @@ import numpy as np
 from poise.control.base import RobotInfo
 from poise.geometry import convex_hull
 from poise.robot.estimator import torso_angles
+from poise.robot.ik import BodyReference, LegIK
 from poise.robot.model import RobotModel
+
+#: Half the pelvis displacement of the central difference behind ``com_per_pelvis`` (m).
+_PELVIS_PROBE_M = 0.005
+
+
+def com_per_pelvis(robot: RobotModel) -> np.ndarray:
+    """∂c/∂p_pelvis in x and y: the CoM's move per metre of pelvis move, feet and torso held.
+
+    A central difference of ±5 mm about the standing posture through the leg
+    IK (the whole-body CoM of each solution by MuJoCo's kinematics).
+    """
+    model = robot.model
+    data = mujoco.MjData(model)
+    ik = LegIK(robot)
+    standing = robot.standing_data()
+    pelvis = standing.xpos[robot.pelvis].copy()
+    pitch, roll = torso_angles(standing.xmat[robot.torso].reshape(3, 3))
+
+    def com(offset: np.ndarray) -> np.ndarray:
+        ik.solve(BodyReference(pelvis + offset, pitch, roll))
+        data.qpos[:] = ik.configuration
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        return data.subtree_com[robot.pelvis].copy()
+
+    ratios = np.zeros(2)
+    for axis in range(2):
+        offset = np.zeros(3)
+        offset[axis] = _PELVIS_PROBE_M
+        ratios[axis] = (com(offset) - com(-offset))[axis] / (2.0 * _PELVIS_PROBE_M)
+    return ratios
 
 
 def robot_info(robot: RobotModel, ts: float) -> RobotInfo:
@@ -54,5 +86,6 @@ def robot_info(robot: RobotModel, ts: float) -> RobotInfo:
         sole_x_m=foot.sole_x_m,
         sole_y_m=foot.sole_y_m,
         ft_height_m=foot.ft_height_m,
+        com_per_pelvis=com_per_pelvis(robot),
         ts=ts,
     )

@@ -1,0 +1,85 @@
+"""The reference a stabilizer hands the servos: its own plan, pulled toward the measured state.
+
+The paper makes each next reference from the *measured* state,
+x_ref = x + ẋ·Ts + a·Ts²/2 (reference/epsac.md): with stiff position servos
+the robot is where its last reference put it, and the controller only adds
+the step its acceleration a asks for. COMAN's leg joints are springs. A
+reference remade from the measured state every period leaves the springs
+nothing to push against: the robot becomes a pure torque source driven by
+the controller's simple model, and loses the posture's own instant
+resistance to a push (measured: a controller that moved only the CoM fell
+under pushes the standing posture survived, at the neck and at the pelvis).
+
+A :class:`ReferencePlan` keeps the stabilizer's own trajectory instead and
+lets it relax toward the measured one with a time constant τ:
+
+.. math::
+
+    x_p \\leftarrow \\beta\\,(x_p + \\dot x_p T_s + a T_s^2/2) + (1 - \\beta)(x + \\dot x T_s + a T_s^2/2),
+    \\qquad \\dot x_p \\leftarrow \\beta(\\dot x_p + a T_s) + (1 - \\beta)(\\dot x + a T_s),
+
+β = e^{−Ts/τ}. For motions faster than τ the servos hold the plan as the
+standing posture holds itself; slower ones the plan accepts, which is the
+paper's compliance. τ = 0 is the paper's rule exactly. The plan never leads
+the measured state by more than ``max_lead``: a joint that cannot follow (a
+torque limit, a push held for long) must not wind the plan up.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+class ReferencePlan:
+    """A planned position and velocity per axis, relaxing toward the measured ones.
+
+    Args:
+        time_constant_s: τ (s), ≥ 0; 0 makes every reference from the measured state.
+        ts: control period (s), > 0.
+        max_lead: the largest |x_p − x_ref(measured)| kept, in the axis' unit (> 0; inf for no limit).
+    """
+
+    def __init__(self, time_constant_s: float, ts: float, max_lead: float) -> None:
+        if not (math.isfinite(time_constant_s) and time_constant_s >= 0.0):
+            raise ValueError(f"time_constant_s must be finite and >= 0; got {time_constant_s!r}")
+        if not max_lead > 0.0:
+            raise ValueError(f"max_lead must be > 0; got {max_lead!r}")
+        self.ts = ts
+        self.memory = math.exp(-ts / time_constant_s) if time_constant_s > 0.0 else 0.0
+        self.max_lead = max_lead
+        self._position: FloatArray | None = None
+        self._velocity: FloatArray | None = None
+
+    def reset(self) -> None:
+        """Forget the plan: the next step starts from the measured state."""
+        self._position = self._velocity = None
+
+    def step(self, position: FloatArray, velocity: FloatArray,
+             acceleration: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The reference (position, velocity) one period ahead under ``acceleration``.
+
+        Args:
+            position, velocity: the measured state, one entry per axis.
+            acceleration: what the stabilizer applies now, one entry per axis.
+        """
+        ts = self.ts
+        acceleration = np.asarray(acceleration, dtype=float)
+        measured_position = position + velocity * ts + 0.5 * acceleration * ts * ts
+        measured_velocity = velocity + acceleration * ts
+        beta = self.memory
+        if beta == 0.0 or self._position is None:
+            new_position, new_velocity = measured_position, measured_velocity
+        else:
+            planned_position = self._position + self._velocity * ts + 0.5 * acceleration * ts * ts
+            planned_velocity = self._velocity + acceleration * ts
+            new_position = beta * planned_position + (1.0 - beta) * measured_position
+            new_velocity = beta * planned_velocity + (1.0 - beta) * measured_velocity
+            new_position = np.clip(new_position, measured_position - self.max_lead,
+                                   measured_position + self.max_lead)
+        self._position, self._velocity = new_position.copy(), new_velocity.copy()
+        return new_position, new_velocity
