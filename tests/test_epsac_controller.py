@@ -191,3 +191,50 @@ def test_moves_no_output_sees_are_refused(double_integrator: LinearModel) -> Non
     with pytest.raises(ValueError, match="lower nu, raise n2, or set weight > 0"):
         Epsac(double_integrator, n1=0, n2=3, nu=4)
     Epsac(double_integrator, n1=0, n2=3, nu=4, weight=1e-6)  # a move penalty makes it well posed
+
+
+def test_input_disturbance_gives_integral_action_under_realignment(double_integrator: LinearModel) -> None:
+    """A constant force on a realigned double integrator: with the estimate the position returns to the
+    set point and d̂ equals the force; without it a steady offset remains (realignment removes integral action)."""
+    offsets = {}
+    for cutoff in (None, 2.0):
+        mpc = Epsac(double_integrator, n1=1, n2=20, nu=3, alpha=0.9, input_disturbance_hz=cutoff)
+        x, force = np.zeros(2), 1.0
+        for _ in range(2000):
+            u = mpc.step(float(x[0]), 0.0, state=x)
+            x = double_integrator.a @ x + double_integrator.b * (u + force)
+        offsets[cutoff] = abs(float(x[0]))
+        if cutoff is not None:
+            assert mpc.input_disturbance == pytest.approx(force, rel=1e-6)
+            assert mpc.last.u == pytest.approx(-force, rel=1e-6)
+    assert offsets[2.0] < 1e-9 < 1e-5 < offsets[None]
+
+
+def test_input_disturbance_predicts_the_state_path_only(cart_table: LinearModel) -> None:
+    """Ȳ gains (g_k − D)·d̂: a brute-force simulation with the input u(t−1) + d̂ on the state and u(t−1) alone
+    through the feedthrough gives the same base response."""
+    mpc = Epsac(cart_table, n1=0, n2=30, nu=4, input_disturbance_hz=5.0)
+    x0 = np.array([0.01, 0.2])
+    mpc.step(0.0, 0.0, state=np.zeros(2))  # at rest: u = 0, no mismatch
+    u_last = mpc.u_last
+    # An unexplained jump of the state (d̂ > 0), with the output it explains exactly (no mismatch n).
+    mpc.step(float(cart_table.c @ x0 + cart_table.d * u_last), 0.0, state=x0)
+    d_hat = mpc.input_disturbance
+    assert d_hat > 0.0 and mpc.last.mismatch == pytest.approx(0.0, abs=1e-15)
+    x, expected = x0.copy(), []
+    for _ in range(31):
+        expected.append(float(cart_table.c @ x + cart_table.d * u_last))
+        x = cart_table.a @ x + cart_table.b * (u_last + d_hat)
+    np.testing.assert_allclose(mpc.last.y_base, expected, rtol=1e-10, atol=1e-12)
+
+
+def test_an_output_row_barely_above_negligible_cannot_hide_a_missed_bound() -> None:
+    """A feedthrough of 1e-12 (found by the property test): the current output is 0.5 against a bound of 0.25 that
+    only an input of 1e11 could meet; the sample is infeasible, not 'constrained' with the bound missed."""
+    plant = LinearModel.from_state_space([[0, 1], [0, 0]], [1, 0], [1, 0], -1e-12, 0.002)
+    mpc = Epsac(plant, n1=0, n2=80, nu=10, alpha=0.9, weight=0.01, robust=0.5, u_min=-1, u_max=1,
+                y_min=-0.25, y_max=0.25)
+    for y in (0.0, 0.0, 0.0, 0.0, 0.5):
+        mpc.step(y, 0.0)
+    assert mpc.last.status is QpStatus.INFEASIBLE
+    assert np.abs(mpc.last.y_model).max() > 0.25

@@ -25,8 +25,8 @@ r(t) = θ, starts at rest instead: it stops a rotating trunk at once. Measured
 on COMAN pushed at the pelvis, that stopping torque's reaction on the legs
 moved the ZMP 5 cm the wrong way at the push's onset, and the controller fell
 under pushes the standing posture survived (capacity 0.85 of the open
-loop's); with τ_r = 0.3 s it is 1.00–1.04 of it at the pelvis and
-1.02–1.17 at the neck. ``return_time_s = None`` restores the seed's form.
+loop's); with τ_r = 0.3 s it is 1.00–1.02 of it at the pelvis and
+1.15 at the neck forward. ``return_time_s = None`` restores the seed's form.
 """
 
 from __future__ import annotations
@@ -61,12 +61,18 @@ class AttitudeParams:
             time constant of −Ts/ln α ≈ 1 s.
         robust: strength of the SVD extension.
         cutoff_hz: the seed's disturbance filter, C = 1 − e^{−2π f_c Ts} q⁻¹.
-        max_acceleration_rad_s2: angular acceleration bound.
+        max_acceleration_rad_s2: angular acceleration bound; 20 rad/s² (60 stopped the
+            trunk's lag under a push at the pelvis so hard that the reaction on the
+            legs cost 4 % of the impulse capacity there).
         max_angle_rad: the torso reference is held within ±this of upright
             (0.5 rad ≈ 29°, within the hip joints' range with the knees bent).
         input_disturbance_hz: cut-off of EPSAC's input-disturbance estimate
             (:mod:`poise.epsac.controller`): the integral action that holds the
-            trunk against a lasting torque; None for none.
+            trunk against a lasting torque; None for none. 0.5 Hz: without it
+            the free-body trunk drifted forward under a held 50 N push at the
+            pelvis (33° in 1.5 s, a fall where the standing posture stands);
+            at 1 Hz it learned a short push's onset too and lost 11 % of the
+            impulse capacity there.
         reference_time_constant_s: τ of the torso's reference plan (0: from the
             measured state, the seed's rule).
         max_lead_rad: the plan's anti-windup bound (rad).
@@ -79,11 +85,22 @@ class AttitudeParams:
     alpha: float = 0.995
     robust: float = 1.0
     cutoff_hz: float = 5.0
-    max_acceleration_rad_s2: float = 60.0
+    max_acceleration_rad_s2: float = 20.0
     max_angle_rad: float = 0.5
-    input_disturbance_hz: float | None = None
+    input_disturbance_hz: float | None = 0.5
     reference_time_constant_s: float = 0.0
     max_lead_rad: float = math.inf
+
+
+#: The seed's first-order reference with a torso plan (τ = 0.1 s, 0.1 rad anti-windup) and a
+#: 10 rad/s² acceleration bound: the attitude controller's roll loop, and (with a faster
+#: disturbance estimate) I's and NI's loops (:data:`poise.control.integrated.INTEGRATED_ATTITUDE`).
+#: Measured: the free-body reference in roll let the Unitree G1's heavy trunk roll with a push at
+#: the neck and carry the CoM sideways (capacity 0.72 of the standing posture's); this holds it
+#: (1.05). In pitch the free body stays: with this reference the trunk's braking at a pelvis push's
+#: onset cost COMAN 7–13 % of the standing posture's capacity there.
+FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_acceleration_rad_s2=10.0,
+                                      reference_time_constant_s=0.1, max_lead_rad=0.1)
 
 
 class AttitudeAxis:
@@ -92,6 +109,7 @@ class AttitudeAxis:
     def __init__(self, params: AttitudeParams, ts: float) -> None:
         limit = params.max_acceleration_rad_s2
         self.params = params
+        self.plan = ReferencePlan(params.reference_time_constant_s, ts, params.max_lead_rad)
         free_body = params.return_time_s is not None
         self.mpc = Epsac(double_integrator_model(ts), n1=params.n1, n2=params.n2, nu=params.nu,
                          alpha=0.0 if free_body else params.alpha, robust=params.robust,
@@ -116,35 +134,40 @@ class AttitudeAxis:
 
 
 class AttitudeController(Stabilizer):
-    """The seed's attitude controller, pitch and roll; the pelvis holds its standing position."""
+    """The seed's attitude controller, pitch and roll; the pelvis holds its standing position.
+
+    Args:
+        params: the pitch loop's settings (default :class:`AttitudeParams`, the free-body reference).
+        roll: the roll loop's (default :data:`FIRST_ORDER_ATTITUDE` with ``params`` defaulted too, else ``params``).
+    """
 
     name = "attitude"
 
-    def __init__(self, params: AttitudeParams | None = None) -> None:
+    def __init__(self, params: AttitudeParams | None = None, roll: AttitudeParams | None = None) -> None:
         super().__init__()
         self.params = params or AttitudeParams()
+        self.roll_params = roll or (FIRST_ORDER_ATTITUDE if params is None else self.params)
 
     @classmethod
     def with_robust_strength(cls, strength: float) -> "AttitudeController":
-        """Default parameters but the SVD extension's strength."""
-        return cls(replace(AttitudeParams(), robust=strength))
+        """Default parameters but the SVD extension's strength, in both loops."""
+        return cls(replace(AttitudeParams(), robust=strength), replace(FIRST_ORDER_ATTITUDE, robust=strength))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
-        p = self.params
-        self.axes = [AttitudeAxis(p, info.ts) for _ in range(2)]
+        self.axes = [AttitudeAxis(self.params, info.ts), AttitudeAxis(self.roll_params, info.ts)]
         self.targets = (info.standing_torso_pitch_rad, info.standing_torso_roll_rad)
-        self.torso_plan = ReferencePlan(p.reference_time_constant_s, info.ts, p.max_lead_rad)
 
     def torso_motion(self, state: RobotState) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(angle, rate, acceleration) references of (pitch, roll) for the next period."""
-        angles = np.array([state.torso_pitch_rad, state.torso_roll_rad])
-        rates = np.array([state.torso_pitch_rate_rad_s, state.torso_roll_rate_rad_s])
-        acceleration = np.array([axis.acceleration(float(angles[k]), float(rates[k]), self.targets[k])
-                                 for k, axis in enumerate(self.axes)])
-        angle, rate = self.torso_plan.step(angles, rates, acceleration)
-        limit = self.params.max_angle_rad
-        targets = np.asarray(self.targets)
-        angle = np.clip(angle, targets - limit, targets + limit)
+        measured = ((state.torso_pitch_rad, state.torso_pitch_rate_rad_s),
+                    (state.torso_roll_rad, state.torso_roll_rate_rad_s))
+        angle, rate, acceleration = np.zeros(2), np.zeros(2), np.zeros(2)
+        for k, (axis, (theta, omega), target) in enumerate(zip(self.axes, measured, self.targets)):
+            a = axis.acceleration(float(theta), float(omega), target)
+            position, velocity = axis.plan.step(np.array([theta]), np.array([omega]), np.array([a]))
+            limit = axis.params.max_angle_rad
+            angle[k] = min(max(float(position[0]), target - limit), target + limit)
+            rate[k], acceleration[k] = float(velocity[0]), a
         self.infeasible_samples += any(axis.infeasible for axis in self.axes)
         return angle, rate, acceleration
 

@@ -82,8 +82,7 @@ class Stabilizer(ABC):
         self.infeasible_samples = 0
         self.fault_samples = 0
         self._last: BodyReference | None = None
-        self._box_of: FloatArray | None = None
-        self._box = np.zeros((2, 2))
+        self._box: FloatArray | None = None  # the ZMP box, computed once per run
         #: The CoM reference's plan (x, y); a subclass sets its time constant in ``_start``.
         self.com_plan = ReferencePlan(0.0, 0.005, math.inf)
 
@@ -101,6 +100,7 @@ class Stabilizer(ABC):
         self.infeasible_samples = 0
         self.fault_samples = 0
         self.com_plan = ReferencePlan(0.0, info.ts, math.inf)
+        self._box = None
         self._start(state, info)
         self._last = self._step(state)
         return self._last
@@ -123,18 +123,23 @@ class Stabilizer(ABC):
     def _step(self, state: RobotState) -> BodyReference:
         """Compute the reference from a good state."""
 
-    def zmp_box(self, state: RobotState, margin_m: float) -> FloatArray:
-        """[[x_min, y_min], [x_max, y_max]] the ZMP may use: the support polygon's box less a margin.
+    def zmp_box(self, margin_m: float) -> FloatArray:
+        """[[x_min, y_min], [x_max, y_max]] the ZMP may use: the standing support polygon's box less a margin.
 
-        With no loaded foot (airborne, falling) the standing polygon stands in;
-        a polygon narrower than twice the margin gives its centre.
+        The standing double-support polygon, not the estimator's polygon of
+        the feet loaded now: the feet stay where they stand, and a foot that
+        unloads for a moment (a push held sideways) would otherwise halve the
+        box at once, leave the CoM outside it and make the bound infeasible
+        (measured on the G1: a 50 N push held sideways at the pelvis, which the
+        standing posture survives, then threw the robot over). A polygon
+        narrower than twice the margin gives its centre.
         """
         assert self.info is not None
-        polygon = state.support_polygon_m if len(state.support_polygon_m) else self.info.support_polygon_m
-        if polygon is not self._box_of:  # the estimator reuses one array per contact pattern
+        if self._box is None:
+            polygon = self.info.support_polygon_m
             low, high = polygon.min(axis=0) + margin_m, polygon.max(axis=0) - margin_m
             centre = 0.5 * (low + high)
-            self._box_of, self._box = polygon, np.array([np.minimum(low, centre), np.maximum(high, centre)])
+            self._box = np.array([np.minimum(low, centre), np.maximum(high, centre)])
         return self._box
 
     def com_reference(self, state: RobotState, acceleration: FloatArray) -> BodyReference:

@@ -73,7 +73,10 @@ class DcmParams:
         margin_m: the desired ZMP is kept this far inside the support
             polygon's bounding box (0, as the ZMP controller: the edge is
             where the standing posture itself rocks).
-        reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`).
+        reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`); 0.1 s:
+            with 0.25 s (the ZMP controller's) it settled a sideways push 0.4 s
+            slower than the standing posture, with 0.1 s faster after every push
+            of the no-harm study.
         max_com_lead_m: the plan's anti-windup bound (m).
     """
 
@@ -107,7 +110,7 @@ class DcmStabilizer(Stabilizer):
         omega = self.omega
         com, velocity = state.com_m[:2], state.com_velocity_m_s[:2]
         xi = com + velocity / omega
-        bounds = self.zmp_box(state, self.params.margin_m)
+        bounds = self.zmp_box(self.params.margin_m)
         desired = np.minimum(np.maximum(xi + self.params.dcm_gain * (xi - self.capture_point_ref_m), bounds[0]),
                              bounds[1])
         acceleration = omega * omega * (com - desired)

@@ -12,12 +12,14 @@ moves by the change of Δr from the measured to the reference torso
 orientation, with its velocity and acceleration (d/dt of R·r_com = ω × R·r_com).
 
 The attitude loops of I and NI (:data:`INTEGRATED_ATTITUDE`) differ from the
-attitude controller's own: the seed's first-order reference (α = 0.995), a
-torso plan with τ = 0.1 s and a 2 Hz input-disturbance estimate. Measured on
-COMAN, the free-body reference of the attitude controller let the trunk swing
+attitude controller's pitch loop: the seed's first-order reference (α = 0.995),
+a torso plan with τ = 0.1 s, a 10 rad/s² bound and a 2 Hz input-disturbance
+estimate. Measured on COMAN, the free-body reference let the trunk swing
 forward 25–33° while the ZMP loop held the 73 N push of Fig. 4 at the pelvis,
 and the robot fell; with these settings it holds that push with the CoM
-within 1 cm.
+within 1 cm. The 10 rad/s² bound (60 before) kept the G1's trunk from braking
+so hard under a sideways push at the neck that I fell where the standing
+posture stood (capacity 0.89 of its; 1.02 with the bound).
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.control.attitude import AttitudeController, AttitudeParams
+from poise.control.attitude import FIRST_ORDER_ATTITUDE, AttitudeController, AttitudeParams
 from poise.control.base import RobotInfo, Stabilizer
 from poise.control.zmp import ZmpController, ZmpParams
 from poise.geometry import cross3
@@ -38,8 +40,7 @@ from poise.robot.ik import BodyReference, rotation_from_pitch_roll
 FloatArray = NDArray[np.float64]
 
 #: The attitude loops' settings inside I and NI (see the module docstring).
-INTEGRATED_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, input_disturbance_hz=2.0,
-                                     reference_time_constant_s=0.1, max_lead_rad=0.1)
+INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 
 
 class IntegratedNoCompensation(Stabilizer):

@@ -114,7 +114,9 @@ class LqrParams:
             k_ξ = 1 puts them. R = 1e-3 moves them to −4.0 ± 1.2j.
         margin_m: the ZMP is kept this far inside the polygon's bounding box
             (0, as the ZMP controller).
-        reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`).
+        reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`); 0.25 s,
+            as the ZMP controller's (0.1 s fell under a 200 N push backward at the
+            pelvis that the standing posture survives, and settled slower).
         max_com_lead_m: the plan's anti-windup bound (m).
         tolerance: relative convergence threshold of the Riccati recursion.
         max_iterations: its budget (it takes ~10³ at Ts = 5 ms: P converges as
@@ -125,7 +127,7 @@ class LqrParams:
     com_weight: float = 0.01
     input_weight: float = 1e-4
     margin_m: float = 0.0
-    reference_time_constant_s: float = 0.1
+    reference_time_constant_s: float = 0.25
     max_com_lead_m: float = 0.02
     tolerance: float = 1e-12
     max_iterations: int = 100_000
@@ -164,7 +166,7 @@ class LqrStabilizer(Stabilizer):
         com, velocity = state.com_m[:2], state.com_velocity_m_s[:2]
         k0, k1 = float(self.gain[0]), float(self.gain[1])
         acceleration = -k0 * (com - self.target) - k1 * velocity
-        bounds = self.zmp_box(state, self.params.margin_m)
+        bounds = self.zmp_box(self.params.margin_m)
         # Equation 14: p = c − (z_c/g)·c̈ ∈ [p_min, p_max].
         acceleration = np.minimum(np.maximum(acceleration, (com - bounds[1]) * self._g_over_z),
                                   (com - bounds[0]) * self._g_over_z)

@@ -21,8 +21,11 @@ lets it relax toward the measured one with a time constant τ:
 β = e^{−Ts/τ}. For motions faster than τ the servos hold the plan as the
 standing posture holds itself; slower ones the plan accepts, which is the
 paper's compliance. τ = 0 is the paper's rule exactly. The plan never leads
-the measured state by more than ``max_lead``: a joint that cannot follow (a
-torque limit, a push held for long) must not wind the plan up.
+the measured state by more than ``max_lead``, and on that bound it moves with
+the measured state: a joint that cannot follow (a torque limit, a push held
+for long) must not wind the plan up. (Measured: with the position bounded but
+the velocity free, a push held sideways on the G1 wound the plan's velocity
+up until the servos' damping threw the robot over.)
 """
 
 from __future__ import annotations
@@ -79,7 +82,9 @@ class ReferencePlan:
             planned_velocity = self._velocity + acceleration * ts
             new_position = beta * planned_position + (1.0 - beta) * measured_position
             new_velocity = beta * planned_velocity + (1.0 - beta) * measured_velocity
-            new_position = np.clip(new_position, measured_position - self.max_lead,
-                                   measured_position + self.max_lead)
+            lead = new_position - measured_position
+            held = np.abs(lead) > self.max_lead  # at the bound, the plan moves as the measured state does
+            new_position = np.where(held, measured_position + np.sign(lead) * self.max_lead, new_position)
+            new_velocity = np.where(held, measured_velocity, new_velocity)
         self._position, self._velocity = new_position.copy(), new_velocity.copy()
         return new_position, new_velocity

@@ -144,7 +144,7 @@ class ZmpController(Stabilizer):
 
     def com_motion(self, state: RobotState) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(c_ref − c, ċ_ref, c̈) in x and y: the CoM's next step, velocity and acceleration."""
-        box = self.zmp_box(state, self.params.margin_m)
+        box = self.zmp_box(self.params.margin_m)
         measured = self.params.zmp_feedback == "measured" and np.isfinite(state.zmp_m).all()
         acceleration = np.zeros(2)
         for k, axis in enumerate(self.axes):

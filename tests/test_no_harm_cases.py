@@ -1,0 +1,66 @@
+"""Representative cases of the no-harm study: pushes the standing posture survives, and so must every
+stabilizer (each was a fall before the fixes of issue 9); the paper's soft push; the lateral settling.
+
+The whole study is a command (``poise sweep no-harm``); these few runs guard its findings.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from sim_helpers import run
+
+from poise.robot.g1 import RobotDataMissing, g1_urdf
+
+#: (controller, push): the push the open loop survives and the controller once fell under.
+CASES = [
+    ("zmp", {"peak_n": 160.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}),
+    ("zmp", {"peak_n": 90.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}),
+    ("dcm", {"peak_n": 160.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}),
+    ("integrated-ni", {"peak_n": 160.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
+    # the attitude controller's trunk braking at a pelvis push's onset (the seed's first-order reference)
+    ("attitude", {"peak_n": 340.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis"}),
+    # a held push: the free-body trunk drifting forward without the integral action
+    ("attitude", {"peak_n": 50.0, "duration_s": 2.0, "shape": "constant", "at_s": 1.0, "body": "pelvis"}),
+]
+
+
+@pytest.mark.parametrize(("controller", "push"), CASES, ids=[f"{c}-{p['body']}-{p['peak_n']:g}N-{p.get('direction_deg', 0):g}"
+                                                               for c, p in CASES])
+def test_a_push_the_standing_posture_survives_is_survived(controller: str, push: dict) -> None:
+    """The open loop stays up under this push, and so does the controller."""
+    duration = push["at_s"] + push["duration_s"] + 2.0
+    assert not run("open-loop", duration_s=duration, push=push).result.fell
+    assert not run(controller, duration_s=duration, push=push).result.fell
+
+
+def test_the_g1s_trunk_does_not_roll_it_over_where_it_stands() -> None:
+    """The G1 pushed sideways at the neck with 200 N for 0.1 s (12.7 N·s; the standing G1 survives 13.9): I and
+    the attitude controller stay up (their trunks once braked or rolled so that they fell)."""
+    try:
+        g1_urdf()
+    except RobotDataMissing:
+        pytest.skip("example-robot-data not installed: pip install 'poise[robots]'")
+    push = {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}
+    for controller in ("open-loop", "integrated", "attitude"):
+        assert not run(controller, duration_s=3.0, robot="g1", push=push).result.fell, controller
+
+
+@pytest.mark.parametrize("controller", ["integrated", "zmp"])
+def test_the_papers_soft_push_is_held_with_the_ankles(controller: str) -> None:
+    """73 N for 1 s at the pelvis (Fig. 4): the open loop falls; I and the ZMP controller hold it with the CoM
+    within 3 cm of where it stood (the paper: 1.77 cm)."""
+    push = {"peak_n": 73.0, "duration_s": 1.0, "shape": "constant", "at_s": 1.0, "body": "pelvis"}
+    assert run("open-loop", duration_s=4.0, push=push).result.fell
+    outcome = run(controller, duration_s=4.0, push=push)
+    assert not outcome.result.fell
+    assert outcome.metrics["com_dev_max_m"] < 0.03
+
+
+def test_lateral_settling_after_a_sideways_push() -> None:
+    """120 N for 0.1 s at the neck, to the left: I settles its CoM within 1.5 s (3.5 s before issue 9; the
+    stiff lateral joints of the standing posture settle it in 0.9 s)."""
+    push = {"peak_n": 120.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}
+    outcome = run("integrated", duration_s=4.5, push=push)
+    assert not outcome.result.fell
+    assert outcome.metrics["com_settling_time_s"] < 1.5
