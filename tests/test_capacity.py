@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from poise.experiments.capacity import _ray_to_edge, bisect_threshold, peak_for_impulse
+from poise.experiments.capacity import bisect_threshold, peak_for_impulse, ray_to_edge
 
 SQUARE = np.array([[-0.07, -0.12], [0.13, -0.12], [0.13, 0.12], [-0.07, 0.12]])
 
@@ -38,10 +38,10 @@ def test_bisection_returns_the_top_when_everything_survives() -> None:
 def test_ray_to_the_polygon_edge() -> None:
     """From the ankle, the foot ends 0.13 m ahead, 0.07 m behind, 0.12 m to the side, √2·0.12 diagonally."""
     origin = np.zeros(2)
-    assert _ray_to_edge(origin, SQUARE, 0.0) == pytest.approx(0.13)
-    assert _ray_to_edge(origin, SQUARE, math.pi) == pytest.approx(0.07)
-    assert _ray_to_edge(origin, SQUARE, math.pi / 2) == pytest.approx(0.12)
-    assert _ray_to_edge(origin, SQUARE, math.pi / 4) == pytest.approx(0.12 * math.sqrt(2))
+    assert ray_to_edge(origin, SQUARE, 0.0) == pytest.approx(0.13)
+    assert ray_to_edge(origin, SQUARE, math.pi) == pytest.approx(0.07)
+    assert ray_to_edge(origin, SQUARE, math.pi / 2) == pytest.approx(0.12)
+    assert ray_to_edge(origin, SQUARE, math.pi / 4) == pytest.approx(0.12 * math.sqrt(2))
 
 
 def test_peak_of_the_paper_push() -> None:
@@ -77,3 +77,31 @@ def test_capacity_rejects_bad_input(tmp_path: Path) -> None:
                                 capture_output=True, text=True, timeout=60)
         assert result.returncode == 2, (args, result.stderr)
         assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
+
+
+def test_physics_bounds_are_the_documented_numbers() -> None:
+    """push-bounds.md: m = 31.2 kg, z = 0.49 m: 18.1 N·s forward (d = 0.13 m), 9.8 backward at the CoM's height;
+    a 0.1 s half sine weighs 0.80 (checked against a quadrature); 43.6 N held at the neck (0.912 m)."""
+    from poise.physics import half_sine_weight, held_force_bound_n, impulse_bound_ns, pendulum_rate
+
+    assert impulse_bound_ns(31.2, 0.49, 0.13, 0.49) == pytest.approx(18.1, abs=0.05)
+    assert impulse_bound_ns(31.2, 0.49, 0.07, 0.49) == pytest.approx(9.8, abs=0.05)
+    omega, t = pendulum_rate(0.49), np.linspace(0.0, 0.1, 20001)
+    force = np.sin(np.pi * t / 0.1)
+    weight = np.trapezoid(force * np.exp(-omega * t), t) / np.trapezoid(force, t)
+    assert half_sine_weight(0.1, omega) == pytest.approx(weight, rel=1e-7) == pytest.approx(0.80, abs=0.005)
+    assert held_force_bound_n(31.2, 0.13, 0.912) == pytest.approx(43.6, abs=0.05)
+
+
+def test_held_push_capacity_stays_under_the_static_bound(tmp_path: Path) -> None:
+    """The open loop's largest force held 2 s at the pelvis, forward: below m·g·d/h with the CoM over the
+    ankles (what a CoM that does not move can resist) and above half of it."""
+    out = tmp_path / "held"
+    result = subprocess.run([sys.executable, "-m", "poise.cli", "capacity", "--controller", "open-loop",
+                             "--profile", "constant", "--directions", "1", "--tolerance", "8", "--body", "pelvis",
+                             "--out", str(out)], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    data = json.loads((out / "capacity.json").read_text())
+    assert data["unit"] == "N" and data["push"]["shape"] == "constant" and data["push"]["duration_s"] == 2.0
+    held, bound = data["max_force_n"][0], data["held_force_bound_n"][0]
+    assert 0.5 * bound < held < bound < data["held_force_bound_far_edge_n"][0]

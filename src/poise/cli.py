@@ -258,16 +258,23 @@ def _cmd_capacity(args: argparse.Namespace) -> int:
         registered_name(name, "controller", "--controller")
     if args.directions < 1 or args.directions > 360:
         raise UsageError(f"--directions: must be in [1, 360] (got {args.directions})")
-    if not (0.01 <= args.tolerance <= 10.0):
+    constant = args.profile == "constant"
+    tolerance = args.tolerance if args.tolerance is not None else (2.0 if constant else 0.5)
+    if constant and not (0.1 <= tolerance <= 50.0):
+        raise UsageError(f"--tolerance: must be in [0.1, 50] N for a constant push (got {args.tolerance})")
+    if not constant and not (0.01 <= tolerance <= 10.0):
         raise UsageError(f"--tolerance: must be in [0.01, 10] N·s (got {args.tolerance})")
     if not (0.01 <= args.duration <= 1.0):
         raise UsageError(f"--duration: must be in [0.01, 1] s (got {args.duration})")
+    if not (0.1 <= args.hold <= 30.0):
+        raise UsageError(f"--hold: must be in [0.1, 30] s (got {args.hold})")
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers: must be at least 1 (got {args.workers})")
     if args.body is not None and not args.body.strip():
         raise UsageError("--body: give a push point or body name (got an empty one)")
     out = check_output_dir(args.out)
-    settings = CapacitySettings(duration_s=args.duration, body=args.body, tolerance_ns=args.tolerance)
+    settings = CapacitySettings(profile=args.profile, duration_s=args.duration, hold_s=args.hold, body=args.body,
+                                tolerance_ns=tolerance, tolerance_n=tolerance)
     if args.body is not None:  # validate the push point before any run
         from poise.config import build_scenario
         from poise.sim.disturbances import resolve_point
@@ -281,10 +288,12 @@ def _cmd_capacity(args: argparse.Namespace) -> int:
     finally:
         progress.close()
     write_capacity(result, out)
+    unit = result["unit"]
+    bound = result["finite_push_bound_ns"] if not constant else result["held_force_bound_n"]
+    what = "bound for the push at its height" if not constant else "bound held with the CoM over the ankles"
     for name, values in result["controllers"].items():
-        forward = values[0]
-        print(f"{name}: {min(values):.1f} to {max(values):.1f} N·s (forward {forward:.1f}); "
-              f"ankle bound {min(result['ankle_bound_ns']):.1f} to {max(result['ankle_bound_ns']):.1f} N·s at CoM height")
+        print(f"{name}: {min(values):.1f} to {max(values):.1f} {unit} (forward {values[0]:.1f}); "
+              f"{what} {min(bound):.1f} to {max(bound):.1f} {unit}")
     print(f"wrote {out / 'capacity.json'} and capacity.png")
     return 0
 
@@ -373,9 +382,13 @@ def build_parser() -> argparse.ArgumentParser:
     capacity.add_argument("--robot", default="coman", help="robot name (default: coman)")
     capacity.add_argument("--controller", default="integrated", help="controller name(s), comma separated")
     capacity.add_argument("--directions", type=int, default=16, help="number of directions (default: 16)")
-    capacity.add_argument("--duration", type=float, default=0.1, help="push duration, s (default: 0.1)")
+    capacity.add_argument("--profile", choices=("half-sine", "constant"), default="half-sine",
+                          help="a short half-sine push (bisected in N·s) or a constant one held --hold s (in N)")
+    capacity.add_argument("--duration", type=float, default=0.1, help="half-sine push duration, s (default: 0.1)")
+    capacity.add_argument("--hold", type=float, default=2.0, help="how long a constant push is held, s (default: 2)")
     capacity.add_argument("--body", help="push point or body (default: the robot's, the neck)")
-    capacity.add_argument("--tolerance", type=float, default=0.5, help="bisection tolerance, N·s (default: 0.5)")
+    capacity.add_argument("--tolerance", type=float,
+                          help="bisection tolerance: N·s for a half sine (default 0.5), N for a constant push (default 2)")
     capacity.add_argument("--workers", type=int, help="processes (default: one per core)")
     capacity.add_argument("--out", default="out/capacity", help="output directory (default: out/capacity)")
     capacity.set_defaults(handler=_cmd_capacity)

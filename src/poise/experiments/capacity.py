@@ -1,15 +1,23 @@
-"""Push-recovery capacity: the largest short push a controller survives, in every direction.
+"""Push-recovery capacity: the largest push a controller survives, in every direction.
 
-For each direction θ the peak of a half-sine push (default 0.1 s at the neck)
-is bisected between a push the robot survives and one that topples it, to
-a tolerance on the impulse J = 2·F·T/π. Beside it, the ankle strategy's
-bound from the capture point: with the feet flat, a CoM velocity jump Δv is
-recoverable while the capture point c + Δv/ω stays in the support polygon,
-so J_ankle(θ) = m·ω·d(θ), d the distance from the CoM's ground projection to
-the polygon's edge along θ. That bound counts the impulse at the CoM's
-height; a push at height h turns the robot about its ankles as one h/z_c
-times larger at the CoM, so the bound at the push's height is J_ankle·z_c/h.
-A controller that survives far beyond it is a bug in the physics.
+Two kinds of push (``CapacitySettings.profile``):
+
+- ``half-sine``: for each direction θ the peak of a short push (default
+  0.1 s at the neck) is bisected between a push the robot survives and one
+  that topples it, to a tolerance on the impulse J = 2·F·T/π (N·s);
+- ``constant``: the force held for ``hold_s`` (default 2 s, 20 ms ramps) is
+  bisected, to a tolerance in newtons.
+
+Beside them, what physics allows with the feet flat (:mod:`poise.physics`),
+d(θ) the distance from the CoM's ground projection to the support polygon's
+edge along θ and h the push point's height: for a short push the ankle
+strategy's capture-point bound m·ω·d at the CoM's height (``ankle_bound_ns``),
+the same at the push's height (× z/h, ``ankle_bound_at_push_height_ns``) and
+weighted by the push's duration (÷ w, ``finite_push_bound_ns``: the bound a
+controller using the whole foot from the push's onset could reach); for a held
+push m·g·d/h with the CoM over the ankles (``held_force_bound_n``) and with it
+moved to the opposite edge (``held_force_bound_far_edge_n``). A controller far
+beyond them is a bug in the physics.
 """
 
 from __future__ import annotations
@@ -21,12 +29,17 @@ from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
+from numpy.typing import NDArray
 
 from poise.config import build_scenario
 from poise.experiments.run import json_ready, run_scenario
 from poise.io import atomic_output
+from poise.physics import half_sine_weight, held_force_bound_n, impulse_bound_ns, pendulum_rate
+
+FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -34,20 +47,42 @@ class CapacitySettings:
     """What is bisected, and how finely.
 
     Attributes:
-        duration_s: the push's duration (s).
+        profile: ``half-sine`` (a short push, bisected in impulse) or
+            ``constant`` (a held push, bisected in force).
+        duration_s: the half sine's duration (s).
+        hold_s: how long a constant push is held (s).
+        ramp_s: a constant push's ramps at both ends (s).
         body: where it is applied (a push point or body name; None: the robot's default, the neck).
         at_s: push onset (s).
-        run_s: simulated time of each trial (s): the onset plus 3 s to fall.
-        tolerance_ns: bisection stops when the bracket is this narrow (N·s).
-        max_impulse_ns: the upper end of the first bracket (N·s).
+        settle_s: simulated time after the push ends, for a fall to happen (s).
+        tolerance_ns: bisection tolerance of a half sine (N·s).
+        max_impulse_ns: the upper end of a half sine's first bracket (N·s).
+        tolerance_n: bisection tolerance of a constant push (N).
+        max_force_n: the upper end of a constant push's first bracket (N).
     """
 
+    profile: Literal["half-sine", "constant"] = "half-sine"
     duration_s: float = 0.1
+    hold_s: float = 2.0
+    ramp_s: float = 0.02
     body: str | None = None
     at_s: float = 1.0
-    run_s: float = 4.0
+    settle_s: float = 2.9
     tolerance_ns: float = 0.5
     max_impulse_ns: float = 40.0
+    tolerance_n: float = 2.0
+    max_force_n: float = 200.0
+
+    @property
+    def run_s(self) -> float:
+        """Simulated time of each trial (s): the onset, the push, then ``settle_s``."""
+        length = self.duration_s if self.profile == "half-sine" else self.hold_s
+        return self.at_s + length + self.settle_s
+
+    @property
+    def unit(self) -> str:
+        """What is bisected: ``N·s`` (impulse) or ``N`` (force)."""
+        return "N·s" if self.profile == "half-sine" else "N"
 
 
 def peak_for_impulse(impulse_ns: float, duration_s: float) -> float:
@@ -71,24 +106,74 @@ def bisect_threshold(survives: Callable[[float], bool], low: float, high: float,
     return low
 
 
-def _survives(robot: str, controller: str, direction_deg: float, impulse_ns: float, settings: CapacitySettings) -> bool:
-    push = {"peak_n": peak_for_impulse(impulse_ns, settings.duration_s), "duration_s": settings.duration_s,
-            "at_s": settings.at_s, "direction_deg": direction_deg}
+def push_section(size: float, direction_deg: float, settings: CapacitySettings) -> dict[str, object]:
+    """The scenario's push for a trial of ``size`` (N·s for a half sine, N for a constant push)."""
+    if settings.profile == "half-sine":
+        push: dict[str, object] = {"peak_n": peak_for_impulse(size, settings.duration_s),
+                                   "duration_s": settings.duration_s}
+    else:
+        push = {"peak_n": size, "duration_s": settings.hold_s, "shape": "constant", "ramp_s": settings.ramp_s}
+    push.update(at_s=settings.at_s, direction_deg=direction_deg)
     if settings.body is not None:
         push["body"] = settings.body
-    scenario = build_scenario({"robot": robot, "controller": controller, "duration_s": settings.run_s, "push": push},
-                              "capacity")
+    return push
+
+
+def _survives(robot: str, controller: str, direction_deg: float, size: float, settings: CapacitySettings) -> bool:
+    scenario = build_scenario({"robot": robot, "controller": controller, "duration_s": settings.run_s,
+                               "push": push_section(size, direction_deg, settings)}, "capacity")
     return not run_scenario(scenario).result.fell
 
 
 def direction_capacity(robot: str, controller: str, direction_deg: float, settings: CapacitySettings) -> float:
-    """The largest survived impulse in one direction (N·s)."""
-    return bisect_threshold(lambda j: _survives(robot, controller, direction_deg, j, settings),
-                            0.0, settings.max_impulse_ns, settings.tolerance_ns)
+    """The largest survived push in one direction (N·s for a half sine, N for a constant push)."""
+    if settings.profile == "half-sine":
+        high, tolerance = settings.max_impulse_ns, settings.tolerance_ns
+    else:
+        high, tolerance = settings.max_force_n, settings.tolerance_n
+    return bisect_threshold(lambda size: _survives(robot, controller, direction_deg, size, settings),
+                            0.0, high, tolerance)
 
 
-def ankle_bounds(robot: str, directions_deg: np.ndarray, body: str | None) -> tuple[np.ndarray, np.ndarray]:
-    """(bound for a push at the CoM's height, bound at the push's height), N·s, per direction."""
+@dataclass(frozen=True)
+class SupportGeometry:
+    """The standing robot as the bounds see it.
+
+    Attributes:
+        mass_kg, com_height_m: m and z of the controller's model.
+        com_xy_m: the CoM's ground projection, (2,).
+        polygon_m: the double-support polygon, (k, 2) counter-clockwise.
+        push_height_m: the push point's height above the floor.
+    """
+
+    mass_kg: float
+    com_height_m: float
+    com_xy_m: FloatArray
+    polygon_m: FloatArray
+    push_height_m: float
+
+    def reach_m(self, direction_deg: float) -> float:
+        """d(θ): from the CoM's projection to the polygon's edge along θ (m)."""
+        return ray_to_edge(self.com_xy_m, self.polygon_m, math.radians(direction_deg))
+
+    def impulse_bounds_ns(self, direction_deg: float, duration_s: float) -> tuple[float, float, float]:
+        """(at the CoM's height, at the push's height, at the push's height for a half sine of ``duration_s``)."""
+        d = self.reach_m(direction_deg)
+        at_com = impulse_bound_ns(self.mass_kg, self.com_height_m, d, self.com_height_m)
+        at_push = impulse_bound_ns(self.mass_kg, self.com_height_m, d, self.push_height_m)
+        weight = half_sine_weight(duration_s, pendulum_rate(self.com_height_m))
+        return at_com, at_push, at_push / weight
+
+    def held_force_bounds_n(self, direction_deg: float) -> tuple[float, float]:
+        """(CoM over the ankles, CoM moved to the opposite edge): m·g·d/h (N)."""
+        d = self.reach_m(direction_deg)
+        back = self.reach_m(direction_deg + 180.0)
+        return (held_force_bound_n(self.mass_kg, d, self.push_height_m),
+                held_force_bound_n(self.mass_kg, d + back, self.push_height_m))
+
+
+def support_geometry(robot: str, body: str | None) -> SupportGeometry:
+    """The bounds' view of ``robot`` standing, pushed at ``body`` (None: its default push point)."""
     import mujoco
 
     from poise.robot.info import robot_info
@@ -99,16 +184,13 @@ def ankle_bounds(robot: str, directions_deg: np.ndarray, body: str | None) -> tu
     info = robot_info(ctl, 0.005)
     data = ctl.standing_data()
     mujoco.mj_kinematics(ctl.model, data)
-    com = data.subtree_com[ctl.pelvis][:2]
+    mujoco.mj_comPos(ctl.model, data)
     height = float(resolve_point(ctl.model, ctl.spec, body, "body").world(data)[2])
-    omega = math.sqrt(9.81 / info.com_height_m)
-    polygon = info.support_polygon_m
-    reach = np.array([_ray_to_edge(com, polygon, math.radians(t)) for t in directions_deg])
-    at_com = info.mass_kg * omega * reach
-    return at_com, at_com * info.com_height_m / height
+    return SupportGeometry(info.mass_kg, info.com_height_m, data.subtree_com[ctl.pelvis][:2].copy(),
+                           info.support_polygon_m, height)
 
 
-def _ray_to_edge(origin: np.ndarray, polygon: np.ndarray, theta: float) -> float:
+def ray_to_edge(origin: FloatArray, polygon: FloatArray, theta: float) -> float:
     """Distance from ``origin`` (inside a convex CCW polygon) to its edge along θ (m)."""
     direction = np.array([math.cos(theta), math.sin(theta)])
     best = math.inf
@@ -130,7 +212,7 @@ def _task(args: tuple[str, str, float, CapacitySettings]) -> float:
 
 def capacity_map(robot: str, controllers: list[str], directions: int, settings: CapacitySettings,
                  workers: int | None = None, progress: Callable[[int, int], None] | None = None) -> dict[str, object]:
-    """Every controller's capacity in ``directions`` evenly spaced directions, with the ankle bounds."""
+    """Every controller's capacity in ``directions`` evenly spaced directions, with the physical bounds."""
     directions_deg = np.arange(directions) * 360.0 / directions
     tasks = [(robot, c, float(d), settings) for c in controllers for d in directions_deg]
     workers = workers or min(len(tasks), os.cpu_count() or 1)
@@ -148,24 +230,53 @@ def capacity_map(robot: str, controllers: list[str], directions: int, settings: 
                 if progress:
                     progress(i + 1, len(tasks))
     per_controller = {c: values[k * directions:(k + 1) * directions] for k, c in enumerate(controllers)}
-    at_com, at_push = ankle_bounds(robot, directions_deg, settings.body)
-    return json_ready({
+    geometry = support_geometry(robot, settings.body)
+    result: dict[str, object] = {
         "robot": robot,
         "controller": controllers[0],
         "directions_deg": directions_deg.tolist(),
-        "max_impulse_ns": per_controller[controllers[0]],
-        "ankle_bound_ns": at_com.tolist(),
-        "ankle_bound_at_push_height_ns": at_push.tolist(),
         "controllers": per_controller,
-        "push": {"shape": "half-sine", "duration_s": settings.duration_s, "body": settings.body or "default",
-                 "at_s": settings.at_s},
-        "tolerance_ns": settings.tolerance_ns,
-        "max_tested_ns": settings.max_impulse_ns,
-    })  # type: ignore[return-value]
+        "unit": settings.unit,
+        "push_height_m": geometry.push_height_m,
+    }
+    if settings.profile == "half-sine":
+        bounds = np.array([geometry.impulse_bounds_ns(float(d), settings.duration_s) for d in directions_deg])
+        result.update({
+            "max_impulse_ns": per_controller[controllers[0]],
+            "ankle_bound_ns": bounds[:, 0].tolist(),
+            "ankle_bound_at_push_height_ns": bounds[:, 1].tolist(),
+            "finite_push_bound_ns": bounds[:, 2].tolist(),
+            "push": {"shape": "half-sine", "duration_s": settings.duration_s, "body": settings.body or "default",
+                     "at_s": settings.at_s},
+            "tolerance_ns": settings.tolerance_ns,
+            "max_tested_ns": settings.max_impulse_ns,
+        })
+    else:
+        bounds = np.array([geometry.held_force_bounds_n(float(d)) for d in directions_deg])
+        result.update({
+            "max_force_n": per_controller[controllers[0]],
+            "held_force_bound_n": bounds[:, 0].tolist(),
+            "held_force_bound_far_edge_n": bounds[:, 1].tolist(),
+            "push": {"shape": "constant", "duration_s": settings.hold_s, "ramp_s": settings.ramp_s,
+                     "body": settings.body or "default", "at_s": settings.at_s},
+            "tolerance_n": settings.tolerance_n,
+            "max_tested_n": settings.max_force_n,
+        })
+    return json_ready(result)  # type: ignore[return-value]
+
+
+#: The bound curves of each profile: (key, line style, label).
+_BOUND_CURVES = {
+    "N·s": (("ankle_bound_ns", "k--", "ankle bound, push at CoM height"),
+            ("ankle_bound_at_push_height_ns", "k:", "ankle bound at the push's height"),
+            ("finite_push_bound_ns", "k-.", "… for the push's duration")),
+    "N": (("held_force_bound_n", "k--", "held, CoM over the ankles"),
+          ("held_force_bound_far_edge_n", "k:", "held, CoM at the opposite edge")),
+}
 
 
 def polar_plot(result: dict, path: Path) -> None:
-    """Every controller's capacity and the ankle bounds on one polar plot."""
+    """Every controller's capacity and the physical bounds on one polar plot."""
     from poise.experiments.plots import _pyplot
 
     plt = _pyplot()
@@ -173,12 +284,16 @@ def polar_plot(result: dict, path: Path) -> None:
     closed = lambda values: np.array(list(values) + [values[0]])  # noqa: E731
     fig = plt.figure(figsize=(6.5, 6.5))
     ax = fig.add_subplot(projection="polar")
-    ax.plot(theta, closed(result["ankle_bound_ns"]), "k--", lw=1.0, label="ankle bound (push at CoM height)")
-    ax.plot(theta, closed(result["ankle_bound_at_push_height_ns"]), "k:", lw=1.0, label="ankle bound at the push's height")
+    unit = result.get("unit", "N·s")
+    for key, style, label in _BOUND_CURVES[unit]:
+        ax.plot(theta, closed(result[key]), style, lw=1.0, label=label)
     for name, values in result["controllers"].items():
         ax.plot(theta, closed(values), lw=1.6, label=name)
     ax.set_theta_zero_location("N")  # forward (+x) up
-    ax.set_title(f"{result['robot']}: largest recovered impulse (N·s), 0° = forward, 90° = left", fontsize=9)
+    what = "largest recovered impulse (N·s)" if unit == "N·s" else \
+        f"largest force held {result['push']['duration_s']:g} s (N)"
+    ax.set_title(f"{result['robot']}, push at {result['push']['body']}: {what}, 0° = forward, 90° = left",
+                 fontsize=9)
     ax.legend(fontsize=7, loc="lower left", bbox_to_anchor=(-0.1, -0.15))
     fig.tight_layout()
     with atomic_output(path) as tmp:

@@ -238,6 +238,22 @@ def write_report(reproduction, out_dir: Path, quick: bool, files: list[Path]) ->
                      "(0° forward, 90° to the left), in N·s. <code>poise capacity</code> draws finer maps.</p>"
                      f"<table><tr><th>controller</th>{heads}</tr>{rows}"
                      f"<tr><td><i>ankle bound at the push's height</i></td>{bounds}</tr></table>" + _image(capacity))
+    if reproduction.held:
+        heads = "".join(f"<th>{html.escape(body)} (N)</th>" for body in reproduction.held)
+        names = list(next(iter(reproduction.held.values()))["controllers"])
+        rows = "".join(f"<tr><td>{html.escape(name)}</td>" + "".join(
+            f"<td class=num>{data['controllers'][name][0]:.0f}</td>" for data in reproduction.held.values()) + "</tr>"
+            for name in names)
+        bound_rows = "".join(f"<tr><td><i>{label}</i></td>" + "".join(
+            f"<td class=num>{data[key][0]:.0f}</td>" for data in reproduction.held.values()) + "</tr>"
+            for key, label in (("held_force_bound_n", "held with the CoM over the ankles"),
+                               ("held_force_bound_far_edge_n", "held with the CoM at the heel")))
+        first = next(iter(reproduction.held.values()))
+        parts.append("<h2>Beyond the paper: sustained pushes</h2>"
+                     f"<p>The largest constant force held {first['push']['duration_s']:g} s forward "
+                     f"({first['push']['ramp_s'] * 1000:g} ms ramps), bisected to {first['tolerance_n']:g} N, beside "
+                     "what the feet allow a still CoM (m·g·d/h). <code>poise capacity --profile constant</code> "
+                     f"maps every direction.</p><table><tr><th>controller</th>{heads}</tr>{rows}{bound_rows}</table>")
     parts.append("<p>Robustness studies run as sweeps: <code>poise sweep robustness --out DIR --figures</code> "
                  "(model mismatch, the SVD extension on and off) and <code>poise sweep sensing</code> "
                  "(sensor noise and delay).</p>")

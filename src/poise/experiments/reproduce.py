@@ -104,6 +104,8 @@ OFFSET_THRESHOLD_M = 0.002
 #: The capacity map of the full reproduction: these controllers, this many directions.
 CAPACITY_CONTROLLERS = ("integrated", "zmp", "open-loop")
 CAPACITY_DIRECTIONS = 8
+#: The held pushes of the full reproduction: the largest constant force held 2 s forward at these points.
+HELD_PUSH_POINTS = ("neck", "pelvis")
 
 
 @dataclass
@@ -113,6 +115,7 @@ class Reproduction:
     outcomes: dict[tuple[str, str], RunOutcome] = field(default_factory=dict)
     wall_time_s: float = 0.0
     capacity: dict | None = None
+    held: dict[str, dict] = field(default_factory=dict)
 
     def metric(self, figure: str, controller: str, name: str) -> object:
         """A metric of one run."""
@@ -153,7 +156,7 @@ def run_all(quick: bool = False, workers: int | None = None,
     for _, _, scenario in runs:
         unique.setdefault(scenario.model_dump_json(), scenario)
     keys = list(unique)
-    total = len(keys) + (0 if quick else len(CAPACITY_CONTROLLERS) * CAPACITY_DIRECTIONS)
+    total = len(keys) + (0 if quick else len(CAPACITY_CONTROLLERS) * (CAPACITY_DIRECTIONS + len(HELD_PUSH_POINTS)))
     workers = workers or min(len(keys), os.cpu_count() or 1)
     started = time.perf_counter()
     results: dict[str, RunOutcome] = {}
@@ -177,9 +180,19 @@ def run_all(quick: bool = False, workers: int | None = None,
     if not quick:
         from poise.experiments.capacity import CapacitySettings, capacity_map
 
-        after_runs = (lambda done, _: progress(len(keys) + done, total)) if progress else None
+        finished = len(keys)
+
+        def after(done: int, _: int) -> None:
+            if progress:
+                progress(finished + done, total)
+
         reproduction.capacity = capacity_map("coman", list(CAPACITY_CONTROLLERS), CAPACITY_DIRECTIONS,
-                                             CapacitySettings(), workers, after_runs)
+                                             CapacitySettings(), workers, after)
+        finished += len(CAPACITY_CONTROLLERS) * CAPACITY_DIRECTIONS
+        for body in HELD_PUSH_POINTS:
+            reproduction.held[body] = capacity_map("coman", list(CAPACITY_CONTROLLERS), 1,
+                                                   CapacitySettings(profile="constant", body=body), workers, after)
+            finished += len(CAPACITY_CONTROLLERS)
     reproduction.wall_time_s = time.perf_counter() - started
     return reproduction
 
@@ -220,6 +233,8 @@ def results_document(reproduction: Reproduction, quick: bool) -> dict[str, objec
     document = {"quick": quick, "comparison": comparison(reproduction), "runs": runs}
     if reproduction.capacity is not None:
         document["capacity"] = reproduction.capacity
+    if reproduction.held:
+        document["held_push"] = reproduction.held
     return json_ready(document)  # type: ignore[return-value]
 
 

@@ -14,6 +14,11 @@ A sweep file is a YAML mapping of
   ``direction_deg``, the ball's if there is only a ball), ``duration``
   (``duration_s``, the simulated time, as ``poise run --duration``),
   ``controller``, ``seed``;
+- ``grids`` (instead of ``grid``): a list of such mappings; the sweep runs
+  the union of their products (each with the fixed fields, the controllers
+  and the random draws), a run that two grids share once. A study whose axes
+  do not form one product (pushes at the neck and at the pelvis, each with
+  its own magnitudes) is a list of grids;
 - ``random`` (optional, Monte Carlo): ``draws: N``, ``seed: S`` and
   ``parameters``: parameter → ``{lo: A, hi: B}`` (uniform in [A, B]; whole
   numbers in [A, B] for an integer field such as ``seed``) or a list (one of
@@ -261,7 +266,10 @@ class SweepPlan:
 
     def describe(self) -> str:
         """``108 runs: controller 4 × mismatch.mass_scale 3 × …``."""
-        axes = " × ".join(f"{k} {n}" for k, n in self.axes.items()) or "one scenario"
+        if self.axes and all(k.startswith("grid ") for k in self.axes):  # a list of grids: runs per grid
+            axes = "; ".join(f"{k} ({n} runs)" for k, n in self.axes.items())
+        else:
+            axes = " × ".join(f"{k} {n}" for k, n in self.axes.items()) or "one scenario"
         merged = f" ({self.duplicates} identical merged)" if self.duplicates else ""
         return f"{len(self.runs)} runs{merged}: {axes}"
 
@@ -343,6 +351,8 @@ def plan_sweep(data: Mapping[str, object], source: str = "sweep") -> SweepPlan:
     Raises:
         SweepError: the first problem, on one line naming the field (and the run).
     """
+    if "grids" in data:
+        return _plan_grids(data, source)
     try:
         sweep = SweepFile.model_validate(dict(data))
     except ValidationError as error:
@@ -420,6 +430,34 @@ def plan_sweep(data: Mapping[str, object], source: str = "sweep") -> SweepPlan:
     plan = SweepPlan(sweep.name, sweep.description, source, sizes, runs, duplicates)
     _check_bodies(runs, source)
     return plan
+
+
+def _plan_grids(data: Mapping[str, object], source: str) -> SweepPlan:
+    """The union of the plans of each mapping in ``grids`` (see the module docstring)."""
+    grids = data["grids"]
+    if "grid" in data:
+        raise SweepError(f"{source}: grids: give grid or grids, not both")
+    if not isinstance(grids, list) or not grids or not all(isinstance(g, Mapping) for g in grids):
+        raise SweepError(f"{source}: grids: a non-empty list of grid mappings (parameter → list of values)")
+    common = {k: v for k, v in data.items() if k != "grids"}
+    plans = [plan_sweep({**common, "grid": grid}, f"{source}: grids[{i}]") for i, grid in enumerate(grids)]
+    total = sum(len(p.runs) for p in plans)
+    if total > MAX_RUNS:
+        raise SweepError(f"{source}: grids: {total:,} runs; a sweep holds at most {MAX_RUNS:,}")
+    runs: list[PlannedRun] = []
+    seen: set[str] = set()
+    duplicates = sum(p.duplicates for p in plans)
+    for plan in plans:
+        for run in plan.runs:
+            if run.run_id in seen:
+                duplicates += 1
+                continue
+            seen.add(run.run_id)
+            runs.append(PlannedRun(len(runs), run.run_id, run.parameters, run.scenario))
+    axes = {f"grid {i + 1}: {' × '.join(f'{k} {n}' for k, n in p.axes.items())}": len(p.runs)
+            for i, p in enumerate(plans)}
+    first = plans[0]
+    return SweepPlan(first.name, first.description, source, axes, runs, duplicates)
 
 
 def sweep_file(name_or_path: str | Path) -> Path:
@@ -970,6 +1008,18 @@ def study_figures(db_path: str | Path, out_dir: str | Path, factors: Sequence[st
     return [path]
 
 
+def _figures(plan: SweepPlan, db_path: Path, out_dir: Path) -> list[Path]:
+    """The study's figures: the no-harm report when the open loop is among the controllers and the
+    push's peak varies (:mod:`poise.experiments.no_harm`), else survival against the mismatch factors."""
+    controllers = {run.scenario.controller for run in plan.runs}
+    peaks = {run.scenario.push.peak_n for run in plan.runs if run.scenario.push is not None}
+    if "open-loop" in controllers and len(controllers) > 1 and len(peaks) > 1:
+        from poise.experiments.no_harm import no_harm_report
+
+        return no_harm_report(db_path, out_dir)
+    return study_figures(db_path, out_dir)
+
+
 # --------------------------------------------------------------------------- command line
 
 
@@ -982,7 +1032,8 @@ def _configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--resume", action="store_true", help="skip the runs already in DIR/results.sqlite")
     parser.add_argument("--save-logs", action="store_true", help="also write each run's time series to DIR/logs/<run_id>.npz")
     parser.add_argument("--figures", action="store_true",
-                        help="draw DIR/robustness.png (survival and settling per controller against each mismatch factor)")
+                        help="draw the study's figures: DIR/no_harm.{png,md,json} for a study against the open loop,"
+                             " else DIR/robustness.png (survival and settling against each mismatch factor)")
     parser.add_argument("--dry-run", action="store_true", help="validate and count the runs, run nothing")
     parser.set_defaults(handler=_cmd_sweep)
 
@@ -1022,9 +1073,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     print(summary.line())
     if args.figures:
         try:
-            for path in study_figures(summary.db_path, Path(args.out)):  # type: ignore[arg-type]
+            for path in _figures(plan, summary.db_path, Path(args.out)):  # type: ignore[arg-type]
                 print(f"sweep: wrote {path}")
-        except SweepError as error:
+        except (SweepError, ValueError) as error:
             sys.stderr.write(f"sweep: no figures: {error}\n")
     return 1 if summary.lost else 0
 

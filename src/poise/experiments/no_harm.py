@@ -1,0 +1,232 @@
+"""The no-harm study: every controller beside the open loop on the same pushes.
+
+A stabilizer exists to do better than standing still. Over a sweep's rows
+(``poise sweep no-harm``), a *case* is one push (point, shape, duration,
+direction, peak); a controller *harms* in a case when it fell there and the
+open loop stood. For each push point, shape and direction the grid
+capacity of a run set is the largest peak below which every tried peak was
+survived; a controller's *margin* there is its grid capacity over the open
+loop's. Beside them, what physics allows (:mod:`poise.physics`): the
+capture-point bound for the push's duration at its height, or the force
+held with the CoM over the ankles.
+
+:func:`no_harm_report` writes ``no_harm.json`` (cases, harms, margins,
+bounds), ``no_harm.md`` (the tables) and ``no_harm.png`` (a panel per
+controller and push kind: survived, fell, harmed, against direction and peak,
+with the open loop's grid capacity and the bound drawn over it).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sqlite3
+from collections import defaultdict
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from poise.io import atomic_output
+
+OPEN_LOOP = "open-loop"
+
+
+class NoHarmError(ValueError):
+    """The rows cannot be read as a no-harm study (one line)."""
+
+
+@dataclass(frozen=True)
+class PushKind:
+    """A family of pushes that differ only in direction and peak."""
+
+    body: str
+    shape: str
+    duration_s: float
+
+    @property
+    def label(self) -> str:
+        """``neck, half-sine 0.1 s``."""
+        return f"{self.body}, {self.shape} {self.duration_s:g} s"
+
+
+def read_rows(db_path: str | Path) -> list[dict[str, object]]:
+    """The finished rows of a sweep's ``runs`` table."""
+    connection = sqlite3.connect(Path(db_path))
+    connection.row_factory = sqlite3.Row
+    try:
+        return [dict(r) for r in connection.execute("SELECT * FROM runs WHERE status = 'ok'")]
+    except sqlite3.OperationalError:
+        raise NoHarmError(f"{db_path}: no table 'runs'") from None
+    finally:
+        connection.close()
+
+
+def grid_capacity(outcomes: Mapping[float, bool]) -> float:
+    """The largest peak below which every tried peak was survived (0 if the smallest fell).
+
+    Args:
+        outcomes: peak (N) → fell.
+    """
+    capacity = 0.0
+    for peak in sorted(outcomes):
+        if outcomes[peak]:
+            break
+        capacity = peak
+    return capacity
+
+
+def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
+    """Harms, margins and counts of a no-harm study's rows (see the module docstring)."""
+    table: dict[tuple[PushKind, float], dict[str, dict[float, bool]]] = defaultdict(lambda: defaultdict(dict))
+    for row in rows:
+        if row.get("push_peak_n") is None:
+            continue
+        kind = PushKind(str(row["push_body"]), str(row["push_shape"]), float(row["push_duration_s"]))
+        table[(kind, float(row["push_direction_deg"]))][str(row["controller"])][float(row["push_peak_n"])] = \
+            bool(row["fell"])
+    if not table:
+        raise NoHarmError("no push runs in the rows")
+    controllers = sorted({c for per in table.values() for c in per} - {OPEN_LOOP})
+    if not any(OPEN_LOOP in per for per in table.values()):
+        raise NoHarmError("the study has no open-loop runs to compare with")
+    harms: list[dict[str, object]] = []
+    margins: dict[str, dict[str, list[float]]] = {c: defaultdict(list) for c in controllers}
+    capacities: dict[str, dict[str, dict[str, float]]] = defaultdict(lambda: defaultdict(dict))
+    cases = 0
+    for (kind, direction), per in sorted(table.items(), key=lambda item: (item[0][0].label, item[0][1])):
+        reference = per.get(OPEN_LOOP)
+        if reference is None:
+            continue
+        open_capacity = grid_capacity(reference)
+        capacities[kind.label][OPEN_LOOP][f"{direction:g}"] = open_capacity
+        for controller in controllers:
+            outcomes = per.get(controller, {})
+            for peak, fell in sorted(outcomes.items()):
+                if peak not in reference:
+                    continue
+                cases += 1
+                if fell and not reference[peak]:
+                    harms.append({"controller": controller, "push": kind.label, "body": kind.body,
+                                  "shape": kind.shape, "duration_s": kind.duration_s,
+                                  "direction_deg": direction, "peak_n": peak})
+            capacity = grid_capacity(outcomes)
+            capacities[kind.label][controller][f"{direction:g}"] = capacity
+            if open_capacity > 0.0:
+                margins[controller][kind.label].append(capacity / open_capacity)
+    summary = {c: {"harms": sum(h["controller"] == c for h in harms),
+                   "margin_min": {k: min(v) for k, v in margins[c].items()},
+                   "margin_median": {k: float(np.median(v)) for k, v in margins[c].items()}}
+               for c in controllers}
+    return {"controllers": controllers, "cases": cases, "harms": harms, "summary": summary,
+            "grid_capacity_n": {k: dict(v) for k, v in capacities.items()},
+            "kinds": sorted({kind.label for kind, _ in table})}
+
+
+def physical_bounds(robot: str, analysis: Mapping[str, object],
+                    rows: Sequence[Mapping[str, object]]) -> dict[str, dict[str, float]]:
+    """Per push kind and direction, the bound in the peak's unit (N): capture point or held force."""
+    from poise.experiments.capacity import peak_for_impulse, support_geometry
+
+    kinds = {(str(r["push_body"]), str(r["push_shape"]), float(r["push_duration_s"])) for r in rows
+             if r.get("push_peak_n") is not None}
+    geometries = {body: support_geometry(robot, body) for body, _, _ in kinds}
+    bounds: dict[str, dict[str, float]] = {}
+    for body, shape, duration in sorted(kinds):
+        kind = PushKind(body, shape, duration)
+        directions = sorted({float(d) for d in analysis["grid_capacity_n"][kind.label][OPEN_LOOP]})
+        geometry = geometries[body]
+        if shape == "constant":
+            bounds[kind.label] = {f"{d:g}": geometry.held_force_bounds_n(d)[0] for d in directions}
+        else:
+            bounds[kind.label] = {f"{d:g}": peak_for_impulse(geometry.impulse_bounds_ns(d, duration)[2], duration)
+                                  for d in directions}
+    return bounds
+
+
+def markdown(analysis: Mapping[str, object], bounds: Mapping[str, Mapping[str, float]]) -> str:
+    """The harm table and the margin table as Markdown."""
+    lines = [f"# No harm: {analysis['cases']} cases against the open loop", "",
+             "| controller | harms | " + " | ".join(f"margin {k} (min / median)" for k in analysis["kinds"]) + " |",
+             "|---|---|" + "---|" * len(analysis["kinds"])]
+    for controller in analysis["controllers"]:
+        s = analysis["summary"][controller]
+        cells = [f"{s['margin_min'].get(k, math.nan):.2f} / {s['margin_median'].get(k, math.nan):.2f}"
+                 for k in analysis["kinds"]]
+        lines.append(f"| {controller} | {s['harms']} | " + " | ".join(cells) + " |")
+    lines += ["", "Margin: the controller's grid capacity over the open loop's, per direction "
+              "(the largest peak below which every tried peak was survived).", ""]
+    if analysis["harms"]:
+        lines += ["## Where a controller fell and the open loop stood", "",
+                  "| controller | push | direction (°) | peak (N) | bound (N) |", "|---|---|---|---|---|"]
+        for h in analysis["harms"]:
+            bound = bounds.get(h["push"], {}).get(f"{h['direction_deg']:g}", math.nan)
+            lines.append(f"| {h['controller']} | {h['push']} | {h['direction_deg']:g} | {h['peak_n']:g} | {bound:.0f} |")
+    else:
+        lines += ["No case where a controller fell and the open loop stood."]
+    return "\n".join(lines) + "\n"
+
+
+def figure(rows: Sequence[Mapping[str, object]], analysis: Mapping[str, object],
+           bounds: Mapping[str, Mapping[str, float]], path: Path) -> None:
+    """A panel per controller (rows) and push kind (columns): survived, fell, harmed."""
+    from poise.experiments.plots import _pyplot
+
+    plt = _pyplot()
+    controllers, kinds = analysis["controllers"], analysis["kinds"]
+    fig, axes = plt.subplots(len(controllers), len(kinds), figsize=(3.0 * len(kinds), 1.9 * len(controllers)),
+                             squeeze=False, sharex="col", sharey="col")
+    fell: dict[tuple[str, str, float, float], bool] = {}
+    for r in rows:
+        if r.get("push_peak_n") is not None:
+            kind = PushKind(str(r["push_body"]), str(r["push_shape"]), float(r["push_duration_s"]))
+            fell[(str(r["controller"]), kind.label, float(r["push_direction_deg"]), float(r["push_peak_n"]))] = \
+                bool(r["fell"])
+    harmed = {(h["controller"], h["push"], h["direction_deg"], h["peak_n"]) for h in analysis["harms"]}
+    for i, controller in enumerate(controllers):
+        for j, kind in enumerate(kinds):
+            ax = axes[i, j]
+            points = [(d, p, f) for (c, k, d, p), f in fell.items() if c == controller and k == kind]
+            for marker, color, pick in (("o", "tab:green", lambda d, p, f: not f),
+                                        ("x", "0.6", lambda d, p, f: f and (controller, kind, d, p) not in harmed),
+                                        ("X", "tab:red", lambda d, p, f: (controller, kind, d, p) in harmed)):
+                chosen = [(d, p) for d, p, f in points if pick(d, p, f)]
+                if chosen:
+                    ax.scatter(*zip(*chosen), marker=marker, s=14 if marker != "X" else 40, color=color)
+            opened = analysis["grid_capacity_n"][kind][OPEN_LOOP]
+            directions = sorted(float(d) for d in opened)
+            ax.step(directions, [opened[f"{d:g}"] for d in directions], where="mid", color="k", lw=1.0)
+            ax.plot(directions, [bounds[kind][f"{d:g}"] for d in directions], "k:", lw=1.0)
+            if i == 0:
+                ax.set_title(kind, fontsize=8)
+            if j == 0:
+                ax.set_ylabel(f"{controller}\npeak (N)", fontsize=8)
+            if i == len(controllers) - 1:
+                ax.set_xlabel("direction (°)", fontsize=8)
+            ax.tick_params(labelsize=7)
+    fig.suptitle("Green: stood; grey ×: fell (so did the open loop); red X: fell where the open loop stood. "
+                 "Line: the open loop's grid capacity; dotted: the physical bound", fontsize=8)
+    fig.tight_layout()
+    with atomic_output(path) as tmp:
+        fig.savefig(tmp, dpi=100, format="png")
+    plt.close(fig)
+
+
+def no_harm_report(db_path: str | Path, out_dir: str | Path) -> list[Path]:
+    """Write ``no_harm.png``, ``no_harm.md`` and ``no_harm.json`` (last: complete) from a sweep's rows."""
+    rows = read_rows(db_path)
+    analysis = analyse(rows)
+    robots = {str(r["robot"]) for r in rows}
+    if len(robots) != 1:
+        raise NoHarmError(f"the rows hold {len(robots)} robots; a no-harm study is of one")
+    robot = robots.pop()
+    bounds = physical_bounds(robot, analysis, rows)
+    out = Path(out_dir)
+    png, md, js = out / "no_harm.png", out / "no_harm.md", out / "no_harm.json"
+    figure(rows, analysis, bounds, png)
+    with atomic_output(md) as tmp:
+        tmp.write_text(markdown(analysis, bounds))
+    with atomic_output(js) as tmp:
+        tmp.write_text(json.dumps({"robot": robot, **analysis, "bound_n": bounds}, indent=2) + "\n")
+    return [png, md, js]
