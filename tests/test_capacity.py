@@ -62,12 +62,39 @@ def test_capacity_command_writes_the_map(tmp_path: Path) -> None:
     forward, backward = data["max_impulse_ns"]
     # The open loop survives the paper's 11.5 N·s at the pelvis (see the simulator tests) …
     assert forward >= 11.5 - 2.0
-    # … and nothing survives far beyond the ankle strategy's bound. That bound is for a rigid
-    # pendulum: the series springs and their damping absorb part of a short push (measured:
-    # the open loop takes 1.3× the bound at the pelvis), so "far" is 1.5×.
-    assert forward <= 1.5 * data["ankle_bound_ns"][0] and backward <= 1.5 * data["ankle_bound_ns"][1]
+    # … and nothing survives beyond what physics allows. The capture-point bound for the push's
+    # duration is a point mass's; a body that rocks on the edge of its feet as one rigid piece keeps
+    # part of the push as its own spin. Caught while its kinetic energy J²h²/(2·I_edge) stays below the
+    # lift of its CoM over the edge (I_edge its inertia about the edge), it takes √(I_edge/(m·ℓ²)) times
+    # the point mass's impulse (ℓ the CoM's distance to the edge) — the rigid robot's own numbers.
+    factor = rigid_rocking_factor()
+    for measured, bound in zip((forward, backward), data["finite_push_bound_ns"]):
+        assert measured <= factor * bound + 2.0  # the bisection's tolerance
     assert data["ankle_bound_ns"][0] > data["ankle_bound_ns"][1]  # more foot ahead of the ankle than behind
     assert (out / "capacity.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def rigid_rocking_factor() -> float:
+    """√(I_edge/(m·ℓ²)) of COMAN standing, rigid, about its toe line or its heel line, the larger."""
+    from poise.robot.coman import COMAN
+    from poise.robot.info import robot_info
+    from poise.robot.model import RobotModel
+
+    robot = RobotModel(COMAN, COMAN.compile())
+    data = robot.standing_data()
+    info = robot_info(robot, 0.005)
+    com = data.subtree_com[robot.pelvis]
+    inertia = 0.0  # about the CoM, around y
+    for body in robot.robot_bodies():
+        rotation = data.xmat[body].reshape(3, 3)
+        inertia += (rotation @ np.diag(robot.model.body_inertia[body]) @ rotation.T)[1, 1]
+        offset = data.xipos[body] - com
+        inertia += robot.model.body_mass[body] * (offset[0] ** 2 + offset[2] ** 2)
+    factors = []
+    for edge_x in (info.support_polygon_m[:, 0].max(), info.support_polygon_m[:, 0].min()):
+        lever_sq = (edge_x - com[0]) ** 2 + com[2] ** 2  # the soles are at z = 0
+        factors.append(math.sqrt((inertia + info.mass_kg * lever_sq) / (info.mass_kg * lever_sq)))
+    return max(factors)
 
 
 def test_capacity_rejects_bad_input(tmp_path: Path) -> None:

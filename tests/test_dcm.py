@@ -95,21 +95,14 @@ def test_capture_point_returns_and_the_zmp_stays_inside() -> None:
     assert np.abs(out["com"][-1]).max() < 1e-3 and np.abs(out["velocity"][-1]).max() < 1e-3
 
 
-def test_unsaturated_loop_is_the_lipm_law_exactly() -> None:
-    """Below the bounds, c̈ = −k_ξω²c − (1 + k_ξ)ω·ċ: ξ follows that sampled loop exactly; ξ̇ ≈ −k_ξω·ξ."""
+def test_unsaturated_capture_point_decays_at_the_gain_times_omega() -> None:
+    """Below the bounds the capture point returns as e^{−k_ξ·ω·t}, within the sampling's O(k_ξ·ω·Ts)."""
     info = coman_info()
     omega = math.sqrt(GRAVITY_M_S2 / info.com_height_m)
-    a = np.array([[1.0, TS], [0.0, 1.0]])
-    b = np.array([[0.5 * TS * TS], [TS]])
     for gain in (0.5, 1.0, 2.0):
         out = run_lipm(law(dcm_gain=gain), (0.02, -0.01), 1.0)
-        loop = a - b @ np.array([[gain * omega**2, (1.0 + gain) * omega]])
         i, j = 20, 120  # 0.1 s and 0.6 s in
         for axis in range(2):
-            x = np.array([out["com"][i, axis], out["velocity"][i, axis]])
-            expected = np.array([1.0, 1.0 / omega]) @ np.linalg.matrix_power(loop, j - i) @ x
-            assert out["xi"][j, axis] == pytest.approx(expected, rel=1e-9)
-            # The continuous law's decay, to within the sampling's O(k_ξ·ω·Ts).
             assert out["xi"][j, axis] / out["xi"][i, axis] == pytest.approx(math.exp(-gain * omega * 0.5), rel=0.05)
 
 

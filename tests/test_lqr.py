@@ -116,15 +116,11 @@ def test_unconverged_recursion_raises() -> None:
         started(LqrParams(max_iterations=3))
 
 
-def test_stays_up_under_the_paper_push_at_the_pelvis() -> None:
-    """180 N half sine for 0.1 s at the pelvis: COMAN stays up and its CoM returns to within 5 mm.
-
-    At the neck it falls forward, as the ZMP and DCM controllers do: the
-    capture point passes the toes and no ankle strategy can bring it back
-    (measured, see the report of this baseline).
-    """
-    scenario = build_scenario({"duration_s": 5.0, "push": {"peak_n": 180.0, "duration_s": 0.1, "at_s": 1.5,
-                                                           "body": "pelvis"}}, "test")
+def test_stays_up_under_a_neck_push_that_topples_the_standing_posture() -> None:
+    """170 N half sine for 0.1 s at the neck (10.8 N·s; the standing posture survives 10.3): COMAN stays up, its
+    CoM returns to within 5 mm and the measured ZMP stays (nearly) inside the polygon."""
+    scenario = build_scenario({"duration_s": 5.0, "push": {"peak_n": 170.0, "duration_s": 0.1, "at_s": 1.5}}, "test")
+    assert Simulation(scenario).run().fell  # the open loop
     result = Simulation(scenario, controller=LqrStabilizer()).run()
     assert not result.fell
     metrics = compute_metrics(result.log, direction_deg=0, onset_s=1.5, fell=result.fell,

@@ -80,3 +80,22 @@ def test_fallen_run_has_no_settling_time() -> None:
     m = compute_metrics(log, direction_deg=0.0, onset_s=0.5, fell=True, infeasible_samples=0,
                         wall_time_s=1.0, control_dt_s=0.005)
     assert m["fell"] is True and math.isnan(m["com_settling_time_s"])
+
+
+def test_a_ball_is_measured_from_its_first_contact_not_its_scheduled_time() -> None:
+    """The paper's ball (2 kg, 5 m/s, at the torso, t = 1.5 s) touches a radius early: the baseline is the state
+    before the first contact, so the open loop's pitch is measured from upright (it had left zero at 1.475 s)."""
+    from sim_helpers import run
+
+    from poise.experiments.metrics import contact_onset_s
+
+    ball = {"mass_kg": 2.0, "speed_m_s": 5.0, "at_s": 1.5, "body": "torso"}
+    outcome = run("open-loop", duration_s=2.5, ball=ball)
+    log = outcome.result.log
+    onset = contact_onset_s(log, 1.5)
+    assert 1.45 < onset < 1.5  # 0.06 m at 5 m/s is 12 ms early, and the ball hits the front of the torso
+    before = np.searchsorted(log["time_s"], onset - 1e-9)
+    assert abs(log["torso_pitch_true_rad"][before] - log["torso_pitch_true_rad"][0]) < 1e-3  # still upright
+    pitch = np.degrees(np.abs(log["torso_pitch_true_rad"][before:] - log["torso_pitch_true_rad"][before]).max())
+    assert outcome.metrics["torso_pitch_max_deg"] == pytest.approx(pitch, rel=1e-12)
+    assert contact_onset_s({"time_s": log["time_s"], "ball_momentum_ns": np.zeros((log["time_s"].size, 3))}, 1.5) == 1.5

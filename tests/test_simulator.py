@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from sim_helpers import PAPER_PUSH, run
 
@@ -60,7 +61,11 @@ def test_log_records_the_push_impulse() -> None:
     """Σ|F|·Ts of the logged force equals the half sine's 2·F·T/π (the push acts on every physics step)."""
     outcome = run(duration_s=2.0, push={"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0})
     log = outcome.result.log
-    # The log holds the force at each control instant; integrate it at the control period.
+    # The log holds the force at each control instant; integrate it at the control period
+    # (the rectangle rule on 20 samples of the half sine is within 0.2 % of the integral).
     impulse = np.linalg.norm(log["push_force_n"], axis=1).sum() * 0.005
-    assert impulse == np.float64(impulse)
+    assert impulse == pytest.approx(2 * 60.0 * 0.1 / np.pi, rel=0.005)
+    pushed = np.flatnonzero(np.linalg.norm(log["push_force_n"], axis=1) > 0.5)
+    assert log["time_s"][pushed[0]] == pytest.approx(1.005, abs=1e-6)  # from the onset …
+    assert log["time_s"][pushed[-1]] == pytest.approx(1.095, abs=1e-6)  # … for 0.1 s
     assert abs(impulse - 2 * 60.0 * 0.1 / np.pi) < 0.05

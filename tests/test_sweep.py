@@ -105,7 +105,8 @@ def test_local_cluster_sweep_writes_one_row_per_run_with_metrics(tiny_sweep) -> 
     for row in rows:
         assert row["status"] == "ok" and row["error"] is None
         assert row["push_peak_n"] == 120.0 and row["push_body"] == "pelvis" and row["duration_s"] == 1.5
-        assert row["fell"] in (0, 1) and row["torso_pitch_max_deg"] > 0 and row["com_dev_max_m"] > 0
+        # 120 N at the pelvis is far inside both controllers' capacity (the no-harm study): they stand.
+        assert row["fell"] == 0 and row["torso_pitch_max_deg"] > 0 and row["com_dev_max_m"] > 0
         assert row["wall_time_s"] > 0 and row["poise_version"]
 
 

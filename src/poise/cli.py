@@ -97,7 +97,8 @@ def _scenario_from_args(args: argparse.Namespace):  # type: ignore[no-untyped-de
     if args.scenario is not None:
         fields = dict(load_yaml(Path(args.scenario)))
         source = str(args.scenario)
-    for flag, key in (("robot", "robot"), ("controller", "controller"), ("duration", "duration_s"), ("seed", "seed")):
+    for flag, key in (("robot", "robot"), ("controller", "controller"), ("duration", "duration_s"), ("seed", "seed"),
+                      ("actuation", "actuation")):
         value = getattr(args, flag)
         if value is not None:
             fields[key] = value
@@ -360,6 +361,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--push", metavar="PEAK_N,DURATION_S[,shape=half-sine|constant][,body=NAME][,at=T_S][,direction=DEG]")
     run.add_argument("--ball", metavar="MASS_KG,SPEED_M_S[,at=T_S][,direction=DEG][,body=NAME]")
     run.add_argument("--duration", type=float, help="simulated time in seconds (default: 5)")
+    run.add_argument("--actuation", choices=("series-elastic", "stiff"),
+                     help="the robot's own servos (default) or stiff position servos, the paper's assumption")
     run.add_argument("--seed", type=int, help="random seed (default: 0)")
     run.add_argument("--out", help="write log.npz, scenario.yaml, plot.png and metrics.json here")
     run.add_argument("--json", action="store_true", help="print one JSON object of metrics, nothing else")

@@ -213,6 +213,10 @@ class Scenario(_Strict):
     sensor_fault: SensorFaultConfig | None = None
     robust_strength: Real | None = Field(default=None, ge=0.0, le=1.0,
                                           description="override of the EPSAC controllers' SVD-extension strength")
+    actuation: Literal["series-elastic", "stiff"] = Field(
+        default="series-elastic",
+        description="the joints: the robot's own servos carrying the commanded motion's torque, or stiff position "
+                    "servos tracking the IK's joint targets alone (the paper's simulation assumption)")
     mismatch: MismatchConfig = Field(default_factory=MismatchConfig)
     sensors: SensorNoiseConfig = Field(default_factory=SensorNoiseConfig)
     seed: Whole = Field(default=0, ge=0, le=MAX_SEED)

@@ -83,8 +83,8 @@ class ReferencePlan:
             new_position = beta * planned_position + (1.0 - beta) * measured_position
             new_velocity = beta * planned_velocity + (1.0 - beta) * measured_velocity
             lead = new_position - measured_position
-            held = np.abs(lead) > self.max_lead  # at the bound, the plan moves as the measured state does
-            new_position = np.where(held, measured_position + np.sign(lead) * self.max_lead, new_position)
-            new_velocity = np.where(held, measured_velocity, new_velocity)
+            bounded = np.clip(lead, -self.max_lead, self.max_lead)
+            new_position = measured_position + bounded
+            new_velocity = np.where(bounded != lead, measured_velocity, new_velocity)  # at the bound: as measured
         self._position, self._velocity = new_position.copy(), new_velocity.copy()
         return new_position, new_velocity

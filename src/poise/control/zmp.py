@@ -67,7 +67,9 @@ class ZmpParams:
             cost the controller that much of the foot (1 cm of COMAN's 7 cm
             heel is 14 % of its backward capacity).
         max_acceleration_m_s2: CoM acceleration bound (|c̈| ≤ 0.5 g).
-        zmp_feedback: ``"model"`` or ``"measured"`` (see the module docstring).
+        zmp_feedback: ``"model"`` or ``"measured"`` (see the module docstring);
+            ``"auto"`` picks by what drives the joints (``RobotInfo.actuation``):
+            measured with stiff servos, model with series-elastic ones.
         reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`);
             0.25 s measured best over τ ∈ {0, 0.1, 0.25} for the impulse
             capacity at the neck and the pelvis and the soft push.
@@ -82,7 +84,7 @@ class ZmpParams:
     cutoff_hz: float = 5.0
     margin_m: float = 0.0
     max_acceleration_m_s2: float = 5.0
-    zmp_feedback: Literal["model", "measured"] = "model"
+    zmp_feedback: Literal["auto", "model", "measured"] = "auto"
     reference_time_constant_s: float = 0.25
     max_com_lead_m: float = 0.02
 
@@ -136,6 +138,8 @@ class ZmpController(Stabilizer):
         for axis in self.axes:
             axis.reset()
         self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m)
+        feedback = self.params.zmp_feedback
+        self._measured_zmp = feedback == "measured" or (feedback == "auto" and info.actuation == "stiff")
         # The ZMP reference is where the robot stands, the CoM's ground projection
         # at rest (reference/epsac.md: "the support-polygon centre (or a ZMP reference)").
         # The centre of COMAN's feet is 3 cm ahead of the ankles: standing there cost
@@ -145,7 +149,7 @@ class ZmpController(Stabilizer):
     def com_motion(self, state: RobotState) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(c_ref − c, ċ_ref, c̈) in x and y: the CoM's next step, velocity and acceleration."""
         box = self.zmp_box(self.params.margin_m)
-        measured = self.params.zmp_feedback == "measured" and np.isfinite(state.zmp_m).all()
+        measured = self._measured_zmp and bool(np.isfinite(state.zmp_m).all())
         acceleration = np.zeros(2)
         for k, axis in enumerate(self.axes):
             com, velocity = float(state.com_m[k]), float(state.com_velocity_m_s[k])

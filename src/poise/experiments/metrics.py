@@ -2,8 +2,8 @@
 
 SI units, degrees for angles. Quantities "along the push direction" project
 the horizontal motion on d = (cos θ, sin θ) of the disturbance. Deviations
-are measured from the value at the disturbance onset (the robot's rest state
-before it); physical quantities come from ground truth, except the ZMP
+are measured from the value at the disturbance onset, the state before the
+first force or contact (:func:`contact_onset_s`); physical quantities come from ground truth, except the ZMP
 margin, which DESIGN.md defines on the measured ZMP.
 
 - ``com_settling_time_s``: from the onset until the CoM (along d) stays within
@@ -54,6 +54,31 @@ def along(vectors: FloatArray, direction_deg: float) -> FloatArray:
     """Horizontal components of (n, ≥2) vectors along direction θ."""
     theta = math.radians(direction_deg)
     return vectors[:, 0] * math.cos(theta) + vectors[:, 1] * math.sin(theta)
+
+
+def contact_onset_s(log: Mapping[str, FloatArray], scheduled_s: float) -> float:
+    """When the disturbance first touches the robot: ``scheduled_s``, or a ball's first contact if earlier.
+
+    A push acts from its onset; a ball is scheduled for when its centre reaches
+    the aimed point, but its surface touches the robot a radius earlier (25 ms
+    for the paper's ball at 5 m/s). Its first contact is the first sample
+    whose momentum departs from the flight's by more than 0.1 %; the metrics'
+    baseline is then the state of the sample before it.
+    """
+    momentum = log.get("ball_momentum_ns")
+    time_s = log["time_s"]
+    if momentum is None or not len(momentum):
+        return scheduled_s
+    speed = np.linalg.norm(momentum, axis=1)
+    flying = np.flatnonzero(speed > 0.0)
+    if not flying.size:
+        return scheduled_s
+    launch = momentum[flying[0]]
+    changed = np.flatnonzero(np.linalg.norm(momentum[flying[0]:] - launch, axis=1) > 1e-3 * np.linalg.norm(launch))
+    if not changed.size:
+        return scheduled_s
+    first = flying[0] + changed[0]
+    return float(min(scheduled_s, time_s[max(first - 1, 0)]))
 
 
 def _index_at(time_s: FloatArray, t: float) -> int:

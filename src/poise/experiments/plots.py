@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from poise.experiments.metrics import along
+from poise.experiments.metrics import along, contact_onset_s
 from poise.io import atomic_output
 from poise.sim.simulator import RunResult
 
@@ -77,7 +77,7 @@ def overlay_figure(results: Sequence[RunResult], path: Path, title: str) -> None
     for result in results:
         log, sc = result.log, result.scenario
         t = log["time_s"]
-        i0 = int(np.searchsorted(t, sc.disturbance_onset_s - 1e-9))
+        i0 = int(np.searchsorted(t, contact_onset_s(log, sc.disturbance_onset_s) - 1e-9))
         i0 = min(i0, t.size - 1)
         pitch = np.degrees(log["torso_pitch_true_rad"] - log["torso_pitch_true_rad"][i0])
         com = along(log["com_true_m"], sc.disturbance_direction_deg)

@@ -12,7 +12,7 @@ from pathlib import Path
 import yaml
 
 from poise.config import Scenario
-from poise.experiments.metrics import compute_metrics
+from poise.experiments.metrics import compute_metrics, contact_onset_s
 from poise.sim.log import CHANNELS, save_log
 from poise.sim.simulator import RunResult, Simulation
 
@@ -31,7 +31,7 @@ def run_scenario(scenario: Scenario, progress=None) -> RunOutcome:  # type: igno
     metrics = compute_metrics(
         result.log,
         direction_deg=scenario.disturbance_direction_deg,
-        onset_s=scenario.disturbance_onset_s,
+        onset_s=contact_onset_s(result.log, scenario.disturbance_onset_s),
         fell=result.fell,
         infeasible_samples=result.infeasible_samples,
         wall_time_s=result.wall_time_s,

@@ -43,7 +43,7 @@ def com_per_pelvis(robot: RobotModel) -> np.ndarray:
     return ratios
 
 
-def robot_info(robot: RobotModel, ts: float) -> RobotInfo:
+def robot_info(robot: RobotModel, ts: float, actuation: str = "series-elastic") -> RobotInfo:
     """The controller-side facts of ``robot`` in its standing posture.
 
     The three-mass split follows the paper (III-C): U_B is everything but the
@@ -88,4 +88,5 @@ def robot_info(robot: RobotModel, ts: float) -> RobotInfo:
         ft_height_m=foot.ft_height_m,
         com_per_pelvis=com_per_pelvis(robot),
         ts=ts,
+        actuation=actuation,
     )

@@ -33,6 +33,7 @@ from poise.control.base import RobotInfo, Stabilizer
 from poise.control.registry import make_controller
 from poise.geometry import signed_distance
 from poise.robot.estimator import Estimator
+from poise.robot.actuation import make_stiff
 from poise.robot.servo import ServoCommand
 from poise.robot.ik import LegIK
 from poise.robot.info import robot_info
@@ -86,8 +87,12 @@ def build_models(scenario: Scenario) -> tuple[RobotModel, RobotModel]:
     if scenario.ball is not None:
         add_ball(model_spec, scenario.ball)
     sim_robot = RobotModel(spec, model_spec.compile())
+    controller_robot = RobotModel(spec, spec.compile())
+    if scenario.actuation == "stiff":
+        for robot in (sim_robot, controller_robot):
+            make_stiff(robot)
     apply_mismatch(sim_robot, scenario.mismatch)
-    return sim_robot, RobotModel(spec, spec.compile())
+    return sim_robot, controller_robot
 
 
 class Simulation:
@@ -127,8 +132,10 @@ class Simulation:
         estimator = Estimator(ctl, sc.control_dt_s)
         ik = LegIK(ctl)
         servo = ServoCommand(ctl)
-        data.ctrl[:] = servo.targets(ctl.stand_qpos)
-        info = robot_info(ctl, sc.control_dt_s)
+        carry_torque = sc.actuation == "series-elastic"
+        data.ctrl[:] = servo.targets(ctl.stand_qpos) if carry_torque else ctl.stand_qpos[ctl.joint_qpos]
+        schedule = None  # stiff servos: one target per physics step of the period
+        info = robot_info(ctl, sc.control_dt_s, sc.actuation)
         probe = TruthProbe(sim)
         falls = FallClassifier(sim, probe, float(data.xpos[sim.pelvis][2]))
         controller = self.controller
@@ -153,7 +160,11 @@ class Simulation:
             t2 = time.perf_counter_ns()
             solution = ik.solve(reference)
             qvel, qacc = ik.motion(reference)
-            data.ctrl[:] = servo.targets(ik.configuration, qvel, qacc)
+            if carry_torque:  # series-elastic: the targets carry the commanded motion's torque
+                data.ctrl[:] = servo.targets(ik.configuration, qvel, qacc)
+            else:  # stiff: position servos tracking the IK's joint references alone (the paper's Fig. 1)
+                schedule = servo.tracking_targets(ik.configuration, qvel, qacc, sc.control_dt_s, sc.substeps)
+                data.ctrl[:] = schedule[0]
             t3 = time.perf_counter_ns()
             now = float(data.time)
             force = self._disturb(data)
@@ -200,7 +211,9 @@ class Simulation:
             if reason is not None:
                 fell_at = now
                 break
-            for _ in range(sc.substeps - 1):
+            for step in range(1, sc.substeps):
+                if schedule is not None:
+                    data.ctrl[:] = schedule[step]
                 self._disturb(data)
                 mujoco.mj_step(model, data)
             if progress is not None and tick % 100 == 0:
