@@ -39,11 +39,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from poise.epsac.disturbance import DisturbanceModel
+from poise.epsac.gain import matched_weight
 from poise.epsac.model import LinearModel
 from poise.epsac.predictor import Predictor
 from poise.epsac.qp import HorizonQP, QpStatus
@@ -51,6 +53,9 @@ from poise.epsac.robust import RobustG, robustify
 from poise.epsac.validation import require_finite, require_int_range
 
 FloatArray = NDArray[np.float64]
+
+#: How a robust strength acts (:class:`Epsac`'s ``robust_via``): the SVD extension, or the matched move penalty.
+RobustVia = Literal["svd", "penalty"]
 
 
 class EpsacStep:
@@ -175,6 +180,14 @@ class Epsac:
         alpha: reference smoothing α ∈ [0, 1): 0 jumps to the set point, larger is slower.
         weight: move penalty λ ≥ 0 (the paper uses 0).
         robust: the SVD extension's strength in [0, 1]; True is 1, False is 0.
+        robust_via: how the strength acts: ``"svd"`` (the extension, G_c replaces
+            G) or ``"penalty"`` (the nominal G with the move penalty that gives the
+            loop the robust loop's first move, :func:`poise.epsac.gain.matched_weight`;
+            ``weight`` then becomes that penalty).
+        match_error: with ``robust_via="penalty"``, R − Ȳ per unit of output error
+            over the rows, the first move matched on (default: a set-point step
+            through α, 1 − α^k); a caller that builds its own reference trajectory
+            gives that reference's.
         u_min, u_max: input bounds (scalar or one per move), None for none.
         y_min, y_max: output bounds (scalar or one per row k = N1 … N2), None for
             none. They constrain the nominal prediction Ȳ + G·U (see ``y_model``).
@@ -193,6 +206,8 @@ class Epsac:
         alpha: float = 0.0,
         weight: float = 0.0,
         robust: bool | float = False,
+        robust_via: RobustVia = "svd",
+        match_error: ArrayLike | None = None,
         u_min: ArrayLike | None = None,
         u_max: ArrayLike | None = None,
         y_min: ArrayLike | None = None,
@@ -209,6 +224,8 @@ class Epsac:
         strength = float(robust)
         if not (0.0 <= strength <= 1.0):
             raise ValueError(f"robust must be a bool or a strength in [0, 1]; got {robust!r}")
+        if robust_via not in ("svd", "penalty"):
+            raise ValueError(f"robust_via must be 'svd' or 'penalty'; got {robust_via!r}")
         if input_disturbance_hz is not None and not (math.isfinite(input_disturbance_hz) and input_disturbance_hz > 0):
             raise ValueError(f"input_disturbance_hz must be None or a finite frequency > 0 Hz; got {input_disturbance_hz!r}")
         self.plant = plant
@@ -219,7 +236,12 @@ class Epsac:
         self._b_pinv = b / float(b @ b) if float(b @ b) > 0.0 else np.zeros_like(b)
         self.disturbance = disturbance if disturbance is not None else DisturbanceModel.integrator()
         self.alpha = float(alpha)
+        self.robust, self.robust_via = strength, robust_via
         self.weight = float(weight)
+        if robust_via == "penalty":
+            self.weight = matched_weight(plant, n1, n2, nu, robust=strength, weight=self.weight, alpha=self.alpha,
+                                         error=match_error)
+            strength = 0.0
         self.predictor = Predictor.build(plant, self.disturbance, n1, n2, nu)
         self.robust_g: RobustG = robustify(self.predictor.g, strength)
         rows = self.predictor.steps.size
@@ -261,6 +283,11 @@ class Epsac:
     def G_used(self) -> FloatArray:  # noqa: N802
         """The G the law uses: G_c with the robust extension, else G."""
         return self.robust_g.g
+
+    @property
+    def first_move_gain(self) -> float:
+        """γ, the unconstrained move on a unit set-point step from rest (:mod:`poise.epsac.gain`)."""
+        return float(self._maps.moves[0, 1])
 
     @property
     def state(self) -> FloatArray:
