@@ -213,6 +213,11 @@ class Scenario(_Strict):
     sensor_fault: SensorFaultConfig | None = None
     robust_strength: Real | None = Field(default=None, ge=0.0, le=1.0,
                                           description="override of the EPSAC controllers' SVD-extension strength")
+    robust_mode: Literal["robust", "nominal", "matched"] | None = Field(
+        default=None,
+        description="every EPSAC loop robust (the SVD extension at robust_strength, default 1), nominal (strength 0)"
+                    " or matched (the nominal G with the move penalty that gives the robust loop's first move);"
+                    " unset: each loop's own setting")
     actuation: Literal["series-elastic", "stiff"] = Field(
         default="series-elastic",
         description="the joints: the robot's own servos carrying the commanded motion's torque, or stiff position "
@@ -242,6 +247,13 @@ class Scenario(_Strict):
         if self.duration_s < self.control_dt_s:
             raise FieldProblem("duration_s", f"must hold at least one control period: in [{self.control_dt_s:g}, 600] s"
                                              f" with control_dt_s = {self.control_dt_s:g} s (got {self.duration_s:g})")
+        return self
+
+    @model_validator(mode="after")
+    def _robust_settings_agree(self) -> "Scenario":
+        if self.robust_mode == "nominal" and self.robust_strength is not None:
+            raise FieldProblem("robust_strength", "is not used with robust_mode 'nominal' (strength 0 in every loop);"
+                                                  " leave it out, or use robust_mode 'robust' or 'matched'")
         return self
 
     @model_validator(mode="after")

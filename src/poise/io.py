@@ -9,9 +9,10 @@ through :func:`atomic_output`.
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -33,6 +34,18 @@ def atomic_output(path: Path) -> Iterator[Path]:
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def write_study(out_dir: str | Path, stem: str, draw: Callable[[Path], None], text: str, data: object) -> list[Path]:
+    """A study's three files in ``out_dir``: ``stem.png`` (drawn by ``draw(path)``), ``stem.md`` (``text``) and
+    ``stem.json`` (``data``), each through :func:`atomic_output`, the JSON last: its presence says the set is complete."""
+    png, md, js = (Path(out_dir) / f"{stem}.{suffix}" for suffix in ("png", "md", "json"))
+    draw(png)
+    with atomic_output(md) as tmp:
+        tmp.write_text(text)
+    with atomic_output(js) as tmp:
+        tmp.write_text(json.dumps(data, indent=2) + "\n")
+    return [png, md, js]
 
 
 def _writable_ancestor(path: Path, flag: str) -> None:

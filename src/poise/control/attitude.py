@@ -39,7 +39,7 @@ from numpy.typing import NDArray
 
 from poise.control.base import RobotInfo, Stabilizer
 from poise.control.plan import ReferencePlan
-from poise.epsac import DisturbanceModel, Epsac, QpStatus
+from poise.epsac import DisturbanceModel, Epsac, QpStatus, RobustVia
 from poise.models import double_integrator_model
 from poise.robot.estimator import RobotState
 from poise.robot.ik import BodyReference
@@ -60,6 +60,11 @@ class AttitudeParams:
             ``return_time_s`` is None): at α = 0.995 it returns upright with a
             time constant of −Ts/ln α ≈ 1 s.
         robust: strength of the SVD extension.
+        robust_via: how ``robust`` acts: ``"svd"`` (the extension) or ``"penalty"``
+            (the nominal G with the move penalty that gives the same first move per
+            unit of angle error, matched on the loop's own reference: the free-body
+            return's, or the first-order one's).
+        weight: the move penalty λ (the paper's 0).
         cutoff_hz: the seed's disturbance filter, C = 1 − e^{−2π f_c Ts} q⁻¹.
         max_acceleration_rad_s2: angular acceleration bound; 20 rad/s² (60 stopped the
             trunk's lag under a push at the pelvis so hard that the reaction on the
@@ -84,6 +89,8 @@ class AttitudeParams:
     return_time_s: float | None = 0.3
     alpha: float = 0.995
     robust: float = 1.0
+    robust_via: RobustVia = "svd"
+    weight: float = 0.0
     cutoff_hz: float = 5.0
     max_acceleration_rad_s2: float = 20.0
     max_angle_rad: float = 0.5
@@ -111,11 +118,16 @@ class AttitudeAxis:
         self.params = params
         self.plan = ReferencePlan(params.reference_time_constant_s, ts, params.max_lead_rad)
         free_body = params.return_time_s is not None
+        self._ahead_s = np.arange(1, params.n2 + 1) * ts  # s of r(t+s), s = Ts … N2·Ts
+        unit_error = None  # the first-order reference's: 1 − α^k (poise.epsac.gain)
+        if free_body:  # R − Ȳ of a unit angle error at rest, rows k = N1 … N2: 1 − (1 + s/τ_r) e^{−s/τ_r}, s = k·Ts
+            rows_s = np.arange(params.n1, params.n2 + 1) * ts / params.return_time_s
+            unit_error = 1.0 - (1.0 + rows_s) * np.exp(-rows_s)
         self.mpc = Epsac(double_integrator_model(ts), n1=params.n1, n2=params.n2, nu=params.nu,
                          alpha=0.0 if free_body else params.alpha, robust=params.robust,
+                         robust_via=params.robust_via, match_error=unit_error, weight=params.weight,
                          u_min=-limit, u_max=limit, disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts),
                          input_disturbance_hz=params.input_disturbance_hz)
-        self._ahead_s = np.arange(1, params.n2 + 1) * ts  # s of r(t+s), s = Ts … N2·Ts
 
     def acceleration(self, angle: float, rate: float, target: float) -> float:
         """The angular acceleration to apply now (rad/s²)."""
@@ -149,9 +161,10 @@ class AttitudeController(Stabilizer):
         self.roll_params = roll or (FIRST_ORDER_ATTITUDE if params is None else self.params)
 
     @classmethod
-    def with_robust_strength(cls, strength: float) -> "AttitudeController":
-        """Default parameters but the SVD extension's strength, in both loops."""
-        return cls(replace(AttitudeParams(), robust=strength), replace(FIRST_ORDER_ATTITUDE, robust=strength))
+    def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "AttitudeController":
+        """Default parameters but the SVD extension's strength (and how it acts), in both loops."""
+        return cls(replace(AttitudeParams(), robust=strength, robust_via=via),
+                   replace(FIRST_ORDER_ATTITUDE, robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
         self.axes = [AttitudeAxis(self.params, info.ts), AttitudeAxis(self.roll_params, info.ts)]

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from poise.control.plan import ReferencePlan
+from poise.epsac import RobustVia
 from poise.robot.estimator import RobotState
 from poise.robot.ik import BodyReference
 
@@ -91,9 +92,11 @@ class Stabilizer(ABC):
         self.com_plan = ReferencePlan(0.0, 0.005, math.inf)
 
     @classmethod
-    def with_robust_strength(cls, strength: float) -> "Stabilizer":
+    def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "Stabilizer":
         """A default instance whose EPSAC loops use this SVD-extension strength.
 
+        ``via = "penalty"`` realises the strength as the move penalty that gives
+        each loop the same first move instead (:func:`poise.epsac.matched_weight`).
         Controllers without EPSAC have nothing to set and return their default.
         """
         return cls()

@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 from poise.control.attitude import FIRST_ORDER_ATTITUDE, AttitudeController, AttitudeParams
 from poise.control.base import RobotInfo, Stabilizer
 from poise.control.zmp import ZmpController, ZmpParams
+from poise.epsac import RobustVia
 from poise.geometry import cross3
 from poise.models import hip_compensation
 from poise.robot.estimator import RobotState
@@ -55,9 +56,10 @@ class IntegratedNoCompensation(Stabilizer):
         self.attitude = AttitudeController(attitude or INTEGRATED_ATTITUDE)
 
     @classmethod
-    def with_robust_strength(cls, strength: float) -> "IntegratedNoCompensation":
-        """Default parameters but the SVD extension's strength in all four loops."""
-        return cls(zmp=replace(ZmpParams(), robust=strength), attitude=replace(INTEGRATED_ATTITUDE, robust=strength))
+    def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "IntegratedNoCompensation":
+        """Default parameters but the SVD extension's strength (and how it acts) in all four loops."""
+        return cls(zmp=replace(ZmpParams(), robust=strength, robust_via=via),
+                   attitude=replace(INTEGRATED_ATTITUDE, robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
         for part in (self.zmp, self.attitude):

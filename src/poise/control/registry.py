@@ -24,7 +24,11 @@ class UnknownController(ValueError):
         super().__init__(f"controller: unknown controller '{name}'; available: {', '.join(CONTROLLERS)}")
 
 
-def make_controller(name: str, robust_strength: float | None = None) -> Stabilizer:
+#: The scenario's ``robust_mode`` values: how every EPSAC loop of a controller treats its robustness.
+ROBUST_MODES = ("robust", "nominal", "matched")
+
+
+def make_controller(name: str, robust_strength: float | None = None, robust_mode: str | None = None) -> Stabilizer:
     """A new stabilizer of the named kind with its default parameters.
 
     Args:
@@ -32,9 +36,19 @@ def make_controller(name: str, robust_strength: float | None = None) -> Stabiliz
         robust_strength: if given, the strength of the SVD extension in every
             EPSAC loop of the controller (0: the nominal G); controllers without
             EPSAC ignore it.
+        robust_mode: if given, every EPSAC loop is ``"robust"`` (the SVD
+            extension at ``robust_strength``, default 1), ``"nominal"`` (the
+            nominal G, strength 0, no move penalty) or ``"matched"`` (the nominal
+            G with the move penalty that gives each loop the first move of the
+            robust one: :func:`poise.epsac.matched_weight`).
     """
     try:
         cls = CONTROLLERS[name]
     except KeyError:
         raise UnknownController(name) from None
-    return cls() if robust_strength is None else cls.with_robust_strength(robust_strength)
+    if robust_mode is None:
+        return cls() if robust_strength is None else cls.with_robust_strength(robust_strength)
+    if robust_mode not in ROBUST_MODES:
+        raise ValueError(f"robust_mode must be one of {', '.join(ROBUST_MODES)}; got {robust_mode!r}")
+    strength = 0.0 if robust_mode == "nominal" else 1.0 if robust_strength is None else robust_strength
+    return cls.with_robust_strength(strength, "penalty" if robust_mode == "matched" else "svd")

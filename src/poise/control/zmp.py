@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 
 from poise.control.base import RobotInfo, Stabilizer
 from poise.control.plan import ReferencePlan
-from poise.epsac import DisturbanceModel, Epsac, QpStatus
+from poise.epsac import DisturbanceModel, Epsac, QpStatus, RobustVia
 from poise.models import cart_table_model
 from poise.robot.estimator import RobotState
 from poise.robot.ik import BodyReference
@@ -56,10 +56,15 @@ class ZmpParams:
         alpha: reference smoothing towards the set point.
         robust: strength of the SVD extension. 0: with N1 = 0 and the
             cart-table's feedthrough the documented rule raises every σ to ≈ σ1
-            (cond(G_c) ≈ 1), which cuts the first move's gain 6× (56.6 → 9.4);
-            measured on COMAN, that made the loop too slow for a push near the
-            ankle's capacity (the open loop survived pushes it fell under) and
-            for the 73 N soft push.
+            (cond(G_c) ≈ 1), which cuts the first-move gain 5.4× (γ 32.3 → 5.9,
+            :mod:`poise.epsac.gain`), as a move penalty λ ≈ 0.017 does; measured
+            on COMAN, that made the loop too slow for a push near the ankle's
+            capacity (the open loop survived pushes it fell under) and for the
+            73 N soft push (docs/robust-extension.md: the λ-matched loop fares the same).
+        robust_via: how ``robust`` acts: ``"svd"`` (the extension) or ``"penalty"``
+            (the nominal G with the move penalty that gives the same first move,
+            :func:`poise.epsac.matched_weight`: the study of docs/robust-extension.md).
+        weight: the move penalty λ (the paper's 0).
         cutoff_hz: the output disturbance filter C = 1 − e^{−2π f_c Ts} q⁻¹
             (the seed's 5 Hz), used with ``zmp_feedback = "measured"``.
         margin_m: the ZMP is kept this far inside the polygon's edges. 0: the
@@ -81,6 +86,8 @@ class ZmpParams:
     nu: int = 10
     alpha: float = 0.9
     robust: float = 0.0
+    robust_via: RobustVia = "svd"
+    weight: float = 0.0
     cutoff_hz: float = 5.0
     margin_m: float = 0.0
     max_acceleration_m_s2: float = 5.0
@@ -97,7 +104,8 @@ class ZmpAxis:
         self.ts = ts
         limit = params.max_acceleration_m_s2
         self.mpc = Epsac(cart_table_model(com_height_m, ts), n1=params.n1, n2=params.n2, nu=params.nu,
-                         alpha=params.alpha, robust=params.robust, u_min=-limit, u_max=limit,
+                         alpha=params.alpha, robust=params.robust, robust_via=params.robust_via,
+                         weight=params.weight, u_min=-limit, u_max=limit,
                          disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts))
 
     def reset(self, acceleration: float = 0.0) -> None:
@@ -129,9 +137,9 @@ class ZmpController(Stabilizer):
         self.params = params or ZmpParams()
 
     @classmethod
-    def with_robust_strength(cls, strength: float) -> "ZmpController":
-        """Default parameters but the SVD extension's strength."""
-        return cls(replace(ZmpParams(), robust=strength))
+    def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "ZmpController":
+        """Default parameters but the SVD extension's strength (and how it acts)."""
+        return cls(replace(ZmpParams(), robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
         self.axes = [ZmpAxis(self.params, info.com_height_m, info.ts) for _ in range(2)]

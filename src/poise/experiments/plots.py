@@ -22,6 +22,13 @@ def _pyplot():  # type: ignore[no-untyped-def]
     return plt
 
 
+def save_figure(fig, path: Path, dpi: int = 100) -> None:  # type: ignore[no-untyped-def]
+    """Write ``fig`` as a PNG through :func:`poise.io.atomic_output` and close it."""
+    with atomic_output(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, format="png")
+    _pyplot().close(fig)
+
+
 def shade_disturbance(ax, result: RunResult) -> None:  # type: ignore[no-untyped-def]
     """Shade the interval in which the push acts (or mark the ball's impact)."""
     sc = result.scenario

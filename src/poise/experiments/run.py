@@ -12,6 +12,7 @@ from pathlib import Path
 import yaml
 
 from poise.config import Scenario
+from poise.control.registry import make_controller
 from poise.experiments.metrics import compute_metrics, contact_onset_s
 from poise.sim.log import CHANNELS, save_log
 from poise.sim.simulator import RunResult, Simulation
@@ -27,7 +28,8 @@ class RunOutcome:
 
 def run_scenario(scenario: Scenario, progress=None) -> RunOutcome:  # type: ignore[no-untyped-def]
     """Simulate ``scenario`` and compute its metrics."""
-    result = Simulation(scenario).run(progress)
+    controller = make_controller(scenario.controller, scenario.robust_strength, scenario.robust_mode)
+    result = Simulation(scenario, controller).run(progress)
     metrics = compute_metrics(
         result.log,
         direction_deg=scenario.disturbance_direction_deg,

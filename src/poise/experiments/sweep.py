@@ -1011,6 +1011,10 @@ def study_figures(db_path: str | Path, out_dir: str | Path, factors: Sequence[st
 def _figures(plan: SweepPlan, db_path: Path, out_dir: Path) -> list[Path]:
     """The study's figures: the no-harm report when the open loop is among the controllers and the
     push's peak varies (:mod:`poise.experiments.no_harm`), else survival against the mismatch factors."""
+    if len({run.scenario.robust_mode for run in plan.runs}) > 1:  # robust vs nominal vs λ-matched nominal
+        from poise.experiments.robust_vs_penalty import robust_vs_penalty_report
+
+        return robust_vs_penalty_report(db_path, out_dir)
     controllers = {run.scenario.controller for run in plan.runs}
     peaks = {run.scenario.push.peak_n for run in plan.runs if run.scenario.push is not None}
     if "open-loop" in controllers and len(controllers) > 1 and len(peaks) > 1:
