@@ -59,8 +59,15 @@ def test_reproduce_quick_writes_everything(tmp_path: Path) -> None:
     rows = document["comparison"]
     assert {r["quantity"] for r in rows} >= {n.quantity for n in PAPER_NUMBERS if n.controller in ("zmp", "integrated")}
     for row in rows:
-        assert set(row) == {"quantity", "paper", "ours", "unit", "fell", "run"}
+        assert set(row) == {"quantity", "paper", "unit", "ours", "ours_stiff", "fell", "fell_stiff", "verdict",
+                            "verdict_stiff", "why", "why_stiff", "run"}
         assert set(row["run"]) == {"figure", "scenario", "controller"}
+        for verdict, why in (("verdict", "why"), ("verdict_stiff", "why_stiff")):
+            assert row[verdict] in ("matches", "close", "differs")
+            assert (row[why] is not None) == (row[verdict] == "differs")  # every difference has its measured cause
+    assert document["tally"]["stiff"]["matches"] == sum(r["verdict_stiff"] == "matches" for r in rows)
+    assert {r["actuation"] for r in document["runs"]} == {"series-elastic", "stiff"}
+    assert document["comparison"] and "What the runs show" in report
     for run in document["runs"]:
         assert {"fell", "torso_pitch_max_deg", "com_dev_max_m", "com_settling_time_s"} <= set(run["metrics"])
     for key in ("fig2", "fig3", "fig4", "fig5"):

@@ -174,10 +174,14 @@ class AttitudeController(Stabilizer):
         """(angle, rate, acceleration) references of (pitch, roll) for the next period."""
         measured = ((state.torso_pitch_rad, state.torso_pitch_rate_rad_s),
                     (state.torso_roll_rad, state.torso_roll_rate_rad_s))
+        tilt, tilt_rate = state.support_tilt_rad, state.support_tilt_rate_rad_s
         angle, rate, acceleration = np.zeros(2), np.zeros(2), np.zeros(2)
         for k, (axis, (theta, omega), target) in enumerate(zip(self.axes, measured, self.targets)):
             a = axis.acceleration(float(theta), float(omega), target)
-            position, velocity = axis.plan.step(np.array([theta]), np.array([omega]), np.array([a]))
+            # The plan moves the torso relative to the feet, as the IK realises it: realigned to the world
+            # angle, a sole's tilt (a foot rocking on its edge) would be added to the hips every period.
+            position, velocity = axis.plan.step(np.array([theta - tilt[k]]), np.array([omega - tilt_rate[k]]),
+                                                np.array([a]))
             limit = axis.params.max_angle_rad
             angle[k] = min(max(float(position[0]), target - limit), target + limit)
             rate[k], acceleration[k] = float(velocity[0]), a

@@ -47,9 +47,7 @@ class RobotInfo:
             0.75 on COMAN). The paper places the CoM at the hip; its three-mass
             model says (U_B + L_B)/m ≈ 0.71.
         ts: control period (s).
-        actuation: what drives the joints (:mod:`poise.robot.actuation`):
-            ``series-elastic`` (servos carrying the commanded motion's torque) or
-            ``stiff`` (position servos tracking the joint targets).
+        joint_torque_limits_nm: each actuated joint's motor torque limit, actuator order (N·m).
     """
 
     mass_kg: float
@@ -66,7 +64,7 @@ class RobotInfo:
     ft_height_m: float
     com_per_pelvis: FloatArray
     ts: float
-    actuation: str = "series-elastic"
+    joint_torque_limits_nm: FloatArray
 
 
 class Stabilizer(ABC):

@@ -11,17 +11,19 @@ step (the seed: "the CoM is located at the hip x, y axes", with the legs'
 share: :meth:`poise.control.base.Stabilizer.pelvis_motion`), at its standing
 height, the torso held upright.
 
-Which ZMP is the output (``zmp_feedback``): the seed's simulator had stiff
-joints that realise the commanded CoM motion, so a push shows as a measured
-ZMP the cart-table does not explain, and EPSAC's disturbance model takes it
-(``"measured"``). COMAN's series-elastic joints are driven by the torque of
-the commanded motion (:mod:`poise.robot.servo`): the ankles then make the
-commanded ZMP and a push shows in the CoM state instead, while the measured
-ZMP's excess is the joints' own springs pulling toward the plan. Fed back,
-EPSAC read that spring as a disturbance and cancelled it by accelerating the
-CoM with the push (measured: the 73 N pelvis push of Fig. 4 then toppled the
-robot); ``"model"`` predicts the ZMP from the realigned state and the applied
-acceleration alone.
+Which ZMP is the output (``zmp_feedback``): the seed feeds back the measured
+ZMP and lets EPSAC's disturbance model take what the cart-table does not
+explain (``"measured"``). Measured on COMAN, that loop does not hold. The multibody ZMP answers a
+commanded CoM acceleration more strongly than the cart-table does (stiff
+joints, a 2 cm pelvis shift in 0.5 s: 16.2 mm peak against the cart-table's
+13.2), the disturbance model reads the excess as a lasting disturbance and
+moves the CoM against it, which needs a larger ZMP still: the stiff COMAN fell
+from standing in 0.47 s. With series-elastic joints driven by the torque of
+the commanded motion (:mod:`poise.robot.servo`) the excess is the joints' own
+springs pulling toward the plan; fed back, it toppled the robot under the
+73 N pelvis push of Fig. 4. ``"model"`` (the default) predicts the ZMP from the
+realigned state and the applied acceleration alone: the push shows in the CoM
+state instead.
 """
 
 from __future__ import annotations
@@ -72,9 +74,7 @@ class ZmpParams:
             cost the controller that much of the foot (1 cm of COMAN's 7 cm
             heel is 14 % of its backward capacity).
         max_acceleration_m_s2: CoM acceleration bound (|c̈| ≤ 0.5 g).
-        zmp_feedback: ``"model"`` or ``"measured"`` (see the module docstring);
-            ``"auto"`` picks by what drives the joints (``RobotInfo.actuation``):
-            measured with stiff servos, model with series-elastic ones.
+        zmp_feedback: ``"model"`` or ``"measured"`` (see the module docstring).
         reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`);
             0.25 s measured best over τ ∈ {0, 0.1, 0.25} for the impulse
             capacity at the neck and the pelvis and the soft push.
@@ -91,7 +91,7 @@ class ZmpParams:
     cutoff_hz: float = 5.0
     margin_m: float = 0.0
     max_acceleration_m_s2: float = 5.0
-    zmp_feedback: Literal["auto", "model", "measured"] = "auto"
+    zmp_feedback: Literal["model", "measured"] = "model"
     reference_time_constant_s: float = 0.25
     max_com_lead_m: float = 0.02
 
@@ -146,8 +146,7 @@ class ZmpController(Stabilizer):
         for axis in self.axes:
             axis.reset()
         self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m)
-        feedback = self.params.zmp_feedback
-        self._measured_zmp = feedback == "measured" or (feedback == "auto" and info.actuation == "stiff")
+        self._measured_zmp = self.params.zmp_feedback == "measured"
         # The ZMP reference is where the robot stands, the CoM's ground projection
         # at rest (reference/epsac.md: "the support-polygon centre (or a ZMP reference)").
         # The centre of COMAN's feet is 3 cm ahead of the ankles: standing there cost

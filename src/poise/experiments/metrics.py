@@ -11,6 +11,10 @@ margin, which DESIGN.md defines on the measured ZMP.
 - ``com_final_offset_m``: CoM at the end minus CoM at the onset, along d.
 - ``zmp_margin_min_m``: smallest signed distance of the measured ZMP inside
   the support polygon (negative outside).
+- ``joint_torque_peak_ratio``: the largest torque any joint's actuator applied
+  while the floor bore the robot, over its motor's limit (stiff joints are
+  constraints that can exceed it: a ratio above 1 is a motion the robot's
+  motors could not make).
 """
 
 from __future__ import annotations
@@ -85,6 +89,16 @@ def _index_at(time_s: FloatArray, t: float) -> int:
     return int(min(np.searchsorted(time_s, t - 1e-9), time_s.size - 1))
 
 
+def _torque_peak_ratio(log: Mapping[str, FloatArray], limits_nm: FloatArray | None) -> float:
+    """Largest |τ|/τ_max of any joint while the floor bears the robot (NaN without limits or samples)."""
+    if limits_nm is None:
+        return math.nan
+    supported = log["contact_force_z_n"] > 0.0  # once airborne and falling, nothing the motors do matters
+    if not supported.any():
+        return math.nan
+    return float((np.abs(log["joint_torques_nm"][supported]) / limits_nm).max())
+
+
 def compute_metrics(
     log: Mapping[str, FloatArray],
     *,
@@ -94,6 +108,7 @@ def compute_metrics(
     infeasible_samples: int,
     wall_time_s: float,
     control_dt_s: float,
+    torque_limits_nm: FloatArray | None = None,
 ) -> dict[str, float | bool]:
     """The metrics of one run from its log (see the module docstring)."""
     time_s = log["time_s"]
@@ -116,6 +131,7 @@ def compute_metrics(
         "com_final_offset_m": float(com[-1] - com[i0]),
         "zmp_margin_min_m": float(finite_margin.min()) if finite_margin.size else -math.inf,
         "qp_infeasible_samples": int(infeasible_samples),
+        "joint_torque_peak_ratio": _torque_peak_ratio(log, torque_limits_nm),
         "controller_time_median_us": float(np.median(ticks)) if ticks.size else math.nan,
         "tick_time_median_us": float(np.median(log["estimator_us"] + log["controller_us"] + log["ik_us"]))
         if ticks.size else math.nan,

@@ -25,37 +25,25 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; }
 img { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }
 code { background: #f5f5f5; padding: 0 0.2em; }
 .note { background: #fafae8; border-left: 4px solid #cc8; padding: 0.5em 1em; }
+td.matches { color: #070; } td.close { color: #a60; } td.differs { color: #b00; }
 """
 
-#: Why poise's numbers differ from the paper's, as measured while building it.
-DIFFERENCES = """
+#: How poise's simulation differs from the paper's in method (what the outcomes are, the generated
+#: sections say: every sentence there comes from results.json).
+METHOD_NOTES = """
 <ul>
-<li><b>The joints are series-elastic.</b> poise's COMAN holds every leg pitch joint through a
-300 N·m/rad spring with 25 N·m·s/rad of damping, as COMAN's SEAs do. The paper's simulator
-(ODE) evidently tracked joint references closely: its open loop turned the torso by only 5.2°.
-A compliant COMAN without balance control is knocked over by the same push.</li>
-<li><b>References from the measured state need the torque to realise them.</b> The paper makes each
-reference from the measured state plus a·Ts²/2, a few micrometres. A stiff position-controlled joint
-moves by exactly that; a spring-and-damper servo produces almost no torque from it (measured: the
-ZMP controller could not move the CoM to its set point at all). poise's servo command carries the
-torque of the commanded motion (inverse dynamics, contact wrenches shared within the feet's
-limits), which restores the cart-table model the controllers assume.</li>
-<li><b>The push at the neck is an angular impulse.</b> 11.5 N·s at 0.95 m gives the robot about
-twice the angular momentum about its ankles that the same impulse gives at the CoM's height. During
-the push its moment (up to 171 N·m) is four times what a flat foot can resist (m·g·0.13 ≈ 40 N·m):
-the ZMP sits at the toes whatever a controller does, and the capture-point bound of the ankle
-strategy, which counts the impulse at the CoM, does not apply. Controllers that move only the CoM
-(zmp, dcm, lqr, compliant) cannot recover it on this robot; those that turn the trunk (attitude,
-integrated, integrated-ni) can. At the pelvis, the same push is well inside every controller's reach
-(see "the paper's push at the pelvis").</li>
-<li><b>The ZMP reference is where the robot stands.</b> The support polygon's centre is 3 cm ahead of
-COMAN's ankles; standing there cost 3 cm of forward margin and the neck push then toppled every
-variant, so the ZMP-based controllers regulate to the CoM's ground projection at rest
-(reference/epsac.md allows "the support-polygon centre (or a ZMP reference)").</li>
-<li><b>The soft push needs a place.</b> The paper does not say where 73 N was applied. At the neck
-no feet-flat controller can resist it (about 65 N at most); at the pelvis it needs the ZMP 11.5 cm
-ahead of the CoM, 88 % of the way to the toe, which leaves a controller almost nothing to move the CoM
-with.</li>
+<li><b>Two actuations.</b> <i>Series-elastic</i>: COMAN's leg pitch joints are 300 N·m/rad springs with
+25 N·m·s/rad of damping, as its SEAs are, driven by a servo command that carries the commanded
+motion's torque (inverse dynamics, contact wrenches shared within the feet's limits). <i>Stiff</i>: the
+paper's assumption (its Fig. 1; ODE joint motors): every joint a constraint that tracks the IK's
+references, solved with the contacts, with no torque feed-forward and no force limit (the peak torque
+over the motors' limit is reported: <code>joint_torque_peak_ratio</code>).</li>
+<li><b>References from the measured state.</b> The paper makes each reference from the measured state plus
+a·Ts²/2. poise's controllers hold their own plan, relaxed toward the measured state
+(<code>poise.control.plan</code>); the torso plan moves the trunk relative to the feet, as the IK realises it.</li>
+<li><b>The ZMP reference is where the robot stands</b>, the CoM's ground projection at rest (reference/epsac.md
+allows "the support-polygon centre (or a ZMP reference)"); the ZMP loop predicts the ZMP from its model
+(<code>zmp_feedback</code> in <code>poise.control.zmp</code> says why).</li>
 <li><b>The robust extension's reading is poise's own</b> (its paper, ref. [15], is not available);
 see reference/epsac.md and <code>poise.epsac.robust</code>.</li>
 </ul>
@@ -75,6 +63,46 @@ def _fmt(value: object, unit: str = "") -> str:
     if isinstance(value, float):
         return f"{value:.3g} {unit}".strip()
     return html.escape(f"{value} {unit}".strip())
+
+
+def _outcome_cell(ours: object, fell: object, paper: object, unit: str) -> str:
+    """Our value, or "fell" (with the pitch reached before the fall when there is one)."""
+    if fell and ours is None:
+        return "<span class=fell>fell</span>"
+    if fell and not isinstance(paper, bool):
+        return f"<span class=fell>fell</span> (max {_fmt(ours, unit)} before the fall)"
+    return _fmt(ours, unit)
+
+
+def _placement_notes(reproduction) -> str:  # type: ignore[no-untyped-def]
+    """Where the soft push is applied and why, and what the ball passes on: computed, not written."""
+    from poise.experiments.capacity import support_geometry
+    from poise.experiments.why import ball_transfer
+
+    items = []
+    soft = reproduction.outcomes.get(("fig4", "integrated"))
+    if soft is not None:
+        push = soft.result.scenario.push
+        limits = []
+        for body in ("pelvis", "torso", "neck"):
+            geometry = support_geometry(soft.result.scenario.robot, body)
+            held, _ = geometry.held_force_bounds_n(push.direction_deg)
+            limits.append(f"{held:.0f} N at the {body} ({geometry.push_height_m:.2f} m)")
+        items.append(f"<li><b>The soft push's place.</b> The paper does not say where its {push.peak_n:g} N acted. "
+                     "A constant force at height h is held with the feet flat and the CoM over the ankles while "
+                     f"F·h ≤ m·g·d: {', '.join(limits)}. poise applies it at the {html.escape(push.body)}, the "
+                     "only one of these points where it is within that limit.</li>")
+    for actuation, key in (("series-elastic", "fig5"), ("stiff", "fig5-stiff")):
+        ball = reproduction.outcomes.get((key, "open-loop"))
+        if ball is None:
+            continue
+        config = ball.result.scenario.ball
+        transferred, restitution = ball_transfer(ball)
+        items.append(f"<li><b>The ball</b> ({actuation}, open loop): {config.mass_kg:g} kg at {config.speed_m_s:g} m/s "
+                     f"carries {config.mass_kg * config.speed_m_s:.1f} N·s; it passed {transferred:.1f} N·s to the "
+                     f"robot and rebounded with e = −v<sub>after</sub>/v<sub>before</sub> = {restitution:.2f} (its contact: "
+                     "solref 5 ms with damping ratio 0.2, partly elastic, like a rubber ball).</li>")
+    return "<ul>" + "".join(items) + "</ul>" if items else ""
 
 
 def _versions() -> str:
@@ -152,7 +180,8 @@ def _parameters() -> str:
 
 def write_report(reproduction, out_dir: Path, quick: bool, files: list[Path]) -> Path:  # type: ignore[no-untyped-def]
     """Write ``out_dir/report.html`` atomically and return its path."""
-    from poise.experiments.reproduce import FIGURES, comparison
+    from poise.experiments.reproduce import FIGURES, results_document
+    from poise.experiments.summary import summary_lines
 
     out_dir = Path(out_dir)
     figures = out_dir / "figures"
@@ -167,19 +196,24 @@ def write_report(reproduction, out_dir: Path, quick: bool, files: list[Path]) ->
     if quick:
         parts.append("<p class=note>A <b>quick</b> run: the paper's figures only, 3.5 s of simulation each.</p>")
 
+    document = results_document(reproduction, quick)
+    parts.append("<h2>What the runs show</h2><ul>" + "".join(
+        f"<li>{html.escape(line)}</li>" for line in summary_lines(document)) + "</ul>")
     parts.append("<h2>The paper's numbers beside ours</h2><table><tr><th>quantity</th><th>paper</th>"
-                 "<th>poise</th><th>run (figure / controller)</th></tr>")
-    for row in comparison(reproduction):
-        ours = _fmt(row["ours"], str(row["unit"]))
-        if row["fell"] and row["ours"] is None:
-            ours = "<span class=fell>fell</span>"
-        elif row["fell"] and not isinstance(row["paper"], bool):
-            ours = f"<span class=fell>fell</span> (max {ours} before the fall)"
-        parts.append(f"<tr><td>{html.escape(str(row['quantity']))}</td><td class=num>{_fmt(row['paper'], str(row['unit']))}</td>"
-                     f"<td class=num>{ours}</td><td>{row['run']['figure']} / {row['run']['controller']}</td></tr>")
-    parts.append("</table>")
-
-    parts.append("<h2>Where and why poise differs from the paper</h2>" + DIFFERENCES)
+                 "<th>series-elastic</th><th>verdict</th><th>stiff</th><th>verdict</th><th>run</th></tr>")
+    for row in document["comparison"]:
+        unit = str(row["unit"])
+        cells = "".join(f"<td class=num>{_outcome_cell(row[ours], row[fell], row['paper'], unit)}</td>"
+                        f"<td class={row[verdict]}>{row[verdict]}</td>"
+                        for ours, fell, verdict in (("ours", "fell", "verdict"), ("ours_stiff", "fell_stiff", "verdict_stiff")))
+        parts.append(f"<tr><td>{html.escape(str(row['quantity']))}</td><td class=num>{_fmt(row['paper'], unit)}</td>"
+                     f"{cells}<td>{row['run']['figure']} / {row['run']['controller']}</td></tr>")
+    parts.append("</table><p>Verdicts: " + html.escape(document["tolerance"]) + "</p>")
+    differs = [(row["quantity"], label, row[key]) for row in document["comparison"]
+               for key, label in (("why", "series-elastic"), ("why_stiff", "stiff")) if row[key]]
+    parts.append("<h2>Where and why poise differs from the paper, measured</h2><ul>" + "".join(
+        f"<li><b>{html.escape(str(q))}</b> ({label}): {html.escape(str(w))}.</li>" for q, label, w in differs) + "</ul>")
+    parts.append("<h2>How poise's simulation differs in method</h2>" + METHOD_NOTES + _placement_notes(reproduction))
     parts.append("<h2>The disturbances against the robot's physical limits</h2>"
                  "<p>With the feet flat, the ankle strategy recovers a CoM velocity jump of at most ω·d "
                  "(capture point at the polygon's edge, d from the CoM's projection). A push above the CoM "

@@ -14,12 +14,15 @@ import shutil
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
 from poise.config import Scenario, build_scenario, load_yaml
 from poise.experiments.run import RunOutcome, json_ready, run_scenario
+from poise.experiments.summary import summary_markdown
+from poise.experiments.verdict import TOLERANCE_TEXT, tally, verdict
+from poise.experiments.why import ball_transfer, why
 
 SCENARIOS = resources.files("poise.experiments") / "scenarios"
 
@@ -37,24 +40,38 @@ def load_scenario(name: str, **overrides: object) -> Scenario:
 
 @dataclass(frozen=True)
 class Figure:
-    """One figure: a scenario run with several controllers, overlaid."""
+    """One figure: a scenario run with several controllers, overlaid, on one actuation."""
 
     key: str
     title: str
     scenario: str
     controllers: tuple[str, ...]
     paper: str = ""
+    actuation: str = "series-elastic"
 
 
-#: The paper's figures, then poise's additions.
-FIGURES: tuple[Figure, ...] = (
+#: The paper's figures, on poise's series-elastic COMAN.
+PAPER_FIGURES: tuple[Figure, ...] = (
     Figure("fig2", "Fig. 2: independent strategies, 180 N for 0.1 s at the neck", "paper_push",
            ("open-loop", "zmp", "attitude", "compliant"), "Fig. 2"),
     Figure("fig3", "Fig. 3: combined strategies, 180 N for 0.1 s at the neck", "paper_push",
            ("integrated-ni", "integrated", "compliant"), "Fig. 3"),
     Figure("fig4", "Fig. 4: soft push, 73 N for 1 s at the pelvis", "soft_push", ("integrated", "open-loop"), "Fig. 4"),
-    Figure("fig4-neck", "Fig. 4 at the neck: 73 N for 1 s", "soft_push_neck", ("integrated", "open-loop")),
     Figure("fig5", "Fig. 5: a 2 kg ball at 5 m/s", "ball", ("integrated", "open-loop"), "Fig. 5"),
+)
+STIFF_SUFFIX = "-stiff"
+
+
+def stiff_twin(figure: Figure) -> Figure:
+    """The same figure with stiff joints, the paper's simulation assumption (:mod:`poise.robot.actuation`)."""
+    return replace(figure, key=figure.key + STIFF_SUFFIX, title=figure.title + ", stiff joints", actuation="stiff")
+
+
+#: The paper's figures on both actuations, then poise's additions.
+FIGURES: tuple[Figure, ...] = (
+    *PAPER_FIGURES,
+    *(stiff_twin(f) for f in PAPER_FIGURES),
+    Figure("fig4-neck", "Fig. 4 at the neck: 73 N for 1 s", "soft_push_neck", ("integrated", "open-loop")),
     Figure("neck-all", "Beyond: every controller under the paper's push at the neck", "paper_push",
            ("open-loop", "zmp", "attitude", "integrated-ni", "integrated", "compliant", "dcm", "lqr")),
     Figure("pelvis", "Beyond: the paper's push at the pelvis", "paper_push_pelvis",
@@ -133,7 +150,7 @@ def plan(quick: bool) -> list[tuple[str, str, Scenario]]:
         for controller in figure.controllers:
             if controller not in CONTROLLERS:
                 continue
-            overrides: dict[str, object] = {"controller": controller}
+            overrides: dict[str, object] = {"controller": controller, "actuation": figure.actuation}
             if quick:
                 overrides["duration_s"] = 3.5
             runs.append((figure.key, controller, load_scenario(figure.scenario, **overrides)))
@@ -197,29 +214,55 @@ def run_all(quick: bool = False, workers: int | None = None,
     return reproduction
 
 
+def _ours(number: PaperNumber, outcome: RunOutcome) -> float | bool | None:
+    """Our value of ``number`` in ``outcome`` (None: the robot fell, a settling or deviation says nothing)."""
+    ours = outcome.metrics[number.metric]
+    if number.metric not in ("fell", "torso_pitch_max_deg") and outcome.result.fell:
+        return None
+    if number.metric == "com_final_offset_m":
+        return abs(float(ours)) > OFFSET_THRESHOLD_M
+    return ours
+
+
+def _judged(number: PaperNumber, outcome: RunOutcome) -> tuple[float | bool | None, str, str | None]:
+    """(ours, verdict, why): a pitch of a robot that fell is shown but cannot match."""
+    ours = _ours(number, outcome)
+    judged = None if outcome.result.fell and number.metric != "fell" else ours
+    result = verdict(number.paper, judged, number.unit)
+    return ours, result, why(number.metric, number.paper, outcome) if result == "differs" else None
+
+
 def comparison(reproduction: Reproduction) -> list[dict[str, object]]:
-    """The paper's numbers beside poise's, with the run that produced each."""
+    """The paper's numbers beside ours on both actuations, each judged, with the measured cause of a difference."""
     rows = []
     for number in PAPER_NUMBERS:
-        key = (number.figure, number.controller)
-        if key not in reproduction.outcomes:
+        elastic = reproduction.outcomes.get((number.figure, number.controller))
+        stiff = reproduction.outcomes.get((number.figure + STIFF_SUFFIX, number.controller))
+        if elastic is None or stiff is None:
             continue
-        outcome = reproduction.outcomes[key]
-        ours = outcome.metrics[number.metric]
-        if number.metric != "fell" and outcome.result.fell and number.metric != "torso_pitch_max_deg":
-            ours = None  # settling, offsets and deviations of a robot that fell say nothing
-        elif number.metric == "com_final_offset_m":
-            ours = abs(float(ours)) > OFFSET_THRESHOLD_M
-        scenario = outcome.result.scenario
+        ours, verdict_elastic, why_elastic = _judged(number, elastic)
+        ours_stiff, verdict_stiff, why_stiff = _judged(number, stiff)
         rows.append({
             "quantity": number.quantity,
             "paper": number.paper,
-            "ours": ours,
             "unit": number.unit,
-            "fell": outcome.result.fell,
-            "run": {"figure": number.figure, "scenario": scenario.name, "controller": number.controller},
+            "ours": ours,
+            "ours_stiff": ours_stiff,
+            "fell": elastic.result.fell,
+            "fell_stiff": stiff.result.fell,
+            "verdict": verdict_elastic,
+            "verdict_stiff": verdict_stiff,
+            "why": why_elastic,
+            "why_stiff": why_stiff,
+            "run": {"figure": number.figure, "scenario": elastic.result.scenario.name, "controller": number.controller},
         })
     return rows
+
+
+def comparison_tally(rows: list[dict[str, object]]) -> dict[str, dict[str, int]]:
+    """How many rows match, are close or differ, per actuation."""
+    return {"series-elastic": tally([str(r["verdict"]) for r in rows]),
+            "stiff": tally([str(r["verdict_stiff"]) for r in rows])}
 
 
 def results_document(reproduction: Reproduction, quick: bool) -> dict[str, object]:
@@ -229,8 +272,20 @@ def results_document(reproduction: Reproduction, quick: bool) -> dict[str, objec
     for (figure, controller), outcome in sorted(reproduction.outcomes.items()):
         metrics = {k: v for k, v in outcome.metrics.items() if k not in timing}
         runs.append({"figure": figure, "controller": controller, "scenario": outcome.result.scenario.name,
+                     "actuation": outcome.result.scenario.actuation,
                      "fall_reason": outcome.result.fall_reason, "metrics": metrics})
-    document = {"quick": quick, "comparison": comparison(reproduction), "runs": runs}
+    rows = comparison(reproduction)
+    document = {"quick": quick, "tolerance": TOLERANCE_TEXT, "tally": comparison_tally(rows), "comparison": rows,
+                "runs": runs}
+    ball = {}
+    for key in ("fig5", "fig5" + STIFF_SUFFIX):
+        outcome = reproduction.outcomes.get((key, "open-loop"))
+        if outcome is not None:
+            transferred, restitution = ball_transfer(outcome)
+            ball[outcome.result.scenario.actuation] = {"carried_ns": outcome.result.scenario.ball.mass_kg
+                                                       * outcome.result.scenario.ball.speed_m_s,
+                                                       "transferred_ns": transferred, "restitution": restitution}
+    document["ball_open_loop"] = ball
     if reproduction.capacity is not None:
         document["capacity"] = reproduction.capacity
     if reproduction.held:
@@ -248,16 +303,19 @@ def write_outputs(reproduction: Reproduction, out_dir: Path, quick: bool, video:
     report = out_dir / "report.html"
     report.unlink(missing_ok=True)  # no stale report claiming a complete run
     written = figure_files(reproduction, out_dir, video=video)
+    document = results_document(reproduction, quick)
     results = out_dir / "results.json"
-    results.write_text(json.dumps(results_document(reproduction, quick), indent=2) + "\n")
-    written.append(results)
+    results.write_text(json.dumps(document, indent=2) + "\n")
+    summary = out_dir / "summary.md"
+    summary.write_text(summary_markdown(json.loads(results.read_text())) + "\n")
+    written += [results, summary]
     written.append(write_report(reproduction, out_dir, quick=quick, files=written))
     return written
 
 
 def clear_outputs(out_dir: Path) -> None:
     """Remove a previous reproduction's files from ``out_dir`` (only poise's own)."""
-    for name in ("report.html", "results.json"):
+    for name in ("report.html", "results.json", "summary.md"):
         (Path(out_dir) / name).unlink(missing_ok=True)
     figures = Path(out_dir) / "figures"
     if figures.is_dir():

@@ -12,7 +12,6 @@ from pathlib import Path
 import yaml
 
 from poise.config import Scenario
-from poise.control.registry import make_controller
 from poise.experiments.metrics import compute_metrics, contact_onset_s
 from poise.sim.log import CHANNELS, save_log
 from poise.sim.simulator import RunResult, Simulation
@@ -28,8 +27,7 @@ class RunOutcome:
 
 def run_scenario(scenario: Scenario, progress=None) -> RunOutcome:  # type: ignore[no-untyped-def]
     """Simulate ``scenario`` and compute its metrics."""
-    controller = make_controller(scenario.controller, scenario.robust_strength, scenario.robust_mode)
-    result = Simulation(scenario, controller).run(progress)
+    result = Simulation(scenario).run(progress)
     metrics = compute_metrics(
         result.log,
         direction_deg=scenario.disturbance_direction_deg,
@@ -38,6 +36,7 @@ def run_scenario(scenario: Scenario, progress=None) -> RunOutcome:  # type: igno
         infeasible_samples=result.infeasible_samples,
         wall_time_s=result.wall_time_s,
         control_dt_s=scenario.control_dt_s,
+        torque_limits_nm=result.info.joint_torque_limits_nm,
     )
     return RunOutcome(result, metrics)
 

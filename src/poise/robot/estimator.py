@@ -26,7 +26,7 @@ on the sole plane, x forward.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import mujoco
 import numpy as np
@@ -72,6 +72,11 @@ class RobotState:
         foot_loads_n: (2,) vertical load on each foot, left then right.
         sole_positions_m: (2, 3) sole-site positions.
         joint_positions_rad, joint_velocities_rad_s: encoders, actuator order.
+        support_tilt_rad, support_tilt_rate_rad_s: (2,) (pitch, roll) of the
+            soles, load-weighted, and their rates: zero while the feet are flat.
+            The IK places the body relative to flat feet, so a reference
+            realigned to a measured world angle must take the feet's tilt out
+            (:meth:`poise.control.attitude.AttitudeController.torso_motion`).
         fault: None, or what was wrong with this sample's readings (the state
             is then the last good one, with this flag and the new time).
     """
@@ -91,6 +96,8 @@ class RobotState:
     sole_positions_m: FloatArray
     joint_positions_rad: FloatArray
     joint_velocities_rad_s: FloatArray
+    support_tilt_rad: FloatArray = field(default_factory=lambda: np.zeros(2))
+    support_tilt_rate_rad_s: FloatArray = field(default_factory=lambda: np.zeros(2))
     fault: str | None = None
 
 
@@ -193,11 +200,17 @@ class Estimator:
         v[d0 + 3 : d0 + 6] = readings.imu_gyro_rad_s  # IMU axes = pelvis axes (site quat folded in above)
         v[robot.joint_dof] = readings.joint_velocities_rad_s
         base_velocity = np.zeros(3)
+        sole_rates = []
         for w, foot in zip(weights, robot.feet):
-            if w > 0.0:
-                mujoco.mj_jacSite(model, data, self._jac_p, None, foot.sole_site)
-                base_velocity -= w * (self._jac_p @ v)  # J_lin has I on the base's linear dofs
+            mujoco.mj_jacSite(model, data, self._jac_p, self._jac_r, foot.sole_site)
+            base_velocity -= w * (self._jac_p @ v)  # J_lin has I on the base's linear dofs
+            sole_rates.append(self._jac_r @ v)  # the base's linear velocity does not turn a sole
         v[d0 : d0 + 3] = base_velocity
+        tilt, tilt_rate = np.zeros(2), np.zeros(2)
+        for w, foot, sole_omega, at_reset in zip(weights, robot.feet, sole_rates, self._anchor_rotations):
+            turn = data.site_xmat[foot.sole_site].reshape(3, 3) @ at_reset.T  # the sole's turn since reset
+            tilt += w * np.array(torso_angles(turn))
+            tilt_rate += w * np.array(_tilt_rates(turn[:, 2], sole_omega))
         mujoco.mj_jacSubtreeCom(model, data, self._jac_com, robot.pelvis)
         com_velocity = self._jac_com @ v
         mujoco.mj_jacBody(model, data, None, self._jac_r, robot.torso)
@@ -231,6 +244,8 @@ class Estimator:
             sole_positions_m=soles0 + base,
             joint_positions_rad=readings.joint_positions_rad.copy(),
             joint_velocities_rad_s=readings.joint_velocities_rad_s.copy(),
+            support_tilt_rad=tilt,
+            support_tilt_rate_rad_s=tilt_rate,
         )
         self._last = state
         return state

@@ -43,7 +43,7 @@ def com_per_pelvis(robot: RobotModel) -> np.ndarray:
     return ratios
 
 
-def robot_info(robot: RobotModel, ts: float, actuation: str = "series-elastic") -> RobotInfo:
+def robot_info(robot: RobotModel, ts: float) -> RobotInfo:
     """The controller-side facts of ``robot`` in its standing posture.
 
     The three-mass split follows the paper (III-C): U_B is everything but the
@@ -88,5 +88,6 @@ def robot_info(robot: RobotModel, ts: float, actuation: str = "series-elastic") 
         ft_height_m=foot.ft_height_m,
         com_per_pelvis=com_per_pelvis(robot),
         ts=ts,
-        actuation=actuation,
+        joint_torque_limits_nm=np.where(model.actuator_forcelimited.astype(bool),
+                                        np.abs(model.actuator_forcerange).max(axis=1), np.inf),
     )

@@ -89,21 +89,17 @@ class ServoCommand:
         joint_velocity = 0.0 if qvel is None else qvel[robot.joint_dof]
         return qpos[robot.joint_qpos] + (torques + self.kv * joint_velocity) / self.kp
 
-    def tracking_targets(self, qpos: FloatArray, qvel: FloatArray, qacc: FloatArray, period_s: float,
-                         steps: int) -> FloatArray:
-        """Targets (rad), (steps, joints), of position servos tracking the motion over one control period.
 
-        The reference (q, q̇, q̈) is the state the motion reaches at the end of
-        the period; the servos follow the motion that gets there,
-        q(t) = q − q̇·r + ½q̈·r², r the time left, each physics step's target
-        being that of its end, led by k_v·q̇(t)/k_p (a servo
-        τ = k_p(target − q) − k_v·q̇ brakes every motion otherwise), as a
-        position controller following a trajectory does. No torque is carried:
-        with stiff servos this is the paper's Fig. 1, the joints tracking the
-        IK's references alone.
-        """
-        robot = self.robot
-        q, v, a = qpos[robot.joint_qpos], qvel[robot.joint_dof], qacc[robot.joint_dof]
-        left = period_s * (1.0 - np.arange(1, steps + 1) / steps)[:, None]  # time left at each step's end
-        velocity = v - a * left
-        return q - v * left + 0.5 * a * left * left + self.kv * velocity / self.kp
+def tracking_schedule(robot: RobotModel, qpos: FloatArray, qvel: FloatArray, qacc: FloatArray, period_s: float,
+                      steps: int) -> tuple[FloatArray, FloatArray]:
+    """The joint references (rad, rad/s), (steps, joints) each, of one control period: no torque carried.
+
+    The reference (q, q̇, q̈) is the state the motion reaches at the end of
+    the period; the joints follow the motion that gets there,
+    q(t) = q − q̇·r + ½q̈·r², q̇(t) = q̇ − q̈·r, r the time left at the end
+    of each physics step. With stiff servos (:mod:`poise.robot.actuation`)
+    this is the paper's Fig. 1: the joints track the IK's references alone.
+    """
+    q, v, a = qpos[robot.joint_qpos], qvel[robot.joint_dof], qacc[robot.joint_dof]
+    left = period_s * (1.0 - np.arange(1, steps + 1) / steps)[:, None]  # time left at each step's end
+    return q - v * left + 0.5 * a * left * left, v - a * left

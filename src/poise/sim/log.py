@@ -26,12 +26,16 @@ CHANNELS: dict[str, tuple[tuple[int | str | None, ...], str]] = {
     "torso_pitch_est_rad": ((), "torso pitch, estimated (rad)"),
     "torso_roll_est_rad": ((), "torso roll, estimated (rad)"),
     "torso_pitch_rate_est_rad_s": ((), "torso pitch rate, estimated (rad/s)"),
+    "support_tilt_est_rad": ((2,), "soles' (pitch, roll) from the IMU and the leg encoders: the feet rocking (rad)"),
     "torso_roll_rate_est_rad_s": ((), "torso roll rate, estimated (rad/s)"),
     "pelvis_ref_m": ((3,), "pelvis position reference (m)"),
     "torso_pitch_ref_rad": ((), "torso pitch reference (rad)"),
     "torso_roll_ref_rad": ((), "torso roll reference (rad)"),
     "joint_positions_rad": ((None,), "joint encoders (rad), actuator order"),
-    "joint_targets_rad": ((None,), "joint servo targets: the IK solution plus the torques of the commanded motion over k_p (rad)"),
+    "joint_targets_rad": ((None,), "joint servo targets (rad): series-elastic, the IK solution plus the commanded"
+                                   " motion's torques over k_p; stiff, the IK reference at the period's end"),
+    "joint_torques_nm": ((None,), "torque each joint's actuator applies (N·m): series-elastic, the servo's;"
+                                  " stiff, the joint motor's constraint force"),
     "push_force_n": ((3,), "applied push force (N)"),
     "ball_momentum_ns": ((3,), "ball linear momentum (N s)"),
     "contact_force_z_n": ((), "total vertical floor force on the robot (N)"),

@@ -33,8 +33,8 @@ from poise.control.base import RobotInfo, Stabilizer
 from poise.control.registry import make_controller
 from poise.geometry import signed_distance
 from poise.robot.estimator import Estimator
-from poise.robot.actuation import make_stiff
-from poise.robot.servo import ServoCommand
+from poise.robot.actuation import StiffJoints, add_stiff_joints
+from poise.robot.servo import ServoCommand, tracking_schedule
 from poise.robot.ik import LegIK
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
@@ -86,11 +86,11 @@ def build_models(scenario: Scenario) -> tuple[RobotModel, RobotModel]:
     model_spec.option.timestep = scenario.physics_dt_s
     if scenario.ball is not None:
         add_ball(model_spec, scenario.ball)
-    sim_robot = RobotModel(spec, model_spec.compile())
     controller_robot = RobotModel(spec, spec.compile())
     if scenario.actuation == "stiff":
-        for robot in (sim_robot, controller_robot):
-            make_stiff(robot)
+        add_stiff_joints(model_spec, controller_robot.actuated_joints,
+                         controller_robot.stand_qpos[controller_robot.joint_qpos])
+    sim_robot = RobotModel(spec, model_spec.compile())
     apply_mismatch(sim_robot, scenario.mismatch)
     return sim_robot, controller_robot
 
@@ -107,7 +107,7 @@ class Simulation:
         self.scenario = scenario
         self.sim_robot, self.controller_robot = build_models(scenario)
         self.controller = controller if controller is not None else make_controller(
-            scenario.controller, scenario.robust_strength)
+            scenario.controller, scenario.robust_strength, scenario.robust_mode)
         model, spec = self.sim_robot.model, self.sim_robot.spec
         self.push = (
             Push(scenario.push, resolve_point(model, spec, scenario.push.body, "push.body"))
@@ -131,11 +131,12 @@ class Simulation:
         sensors = SensorModel(sc.sensors, sc.sensor_fault, sc.control_dt_s, sc.seed)
         estimator = Estimator(ctl, sc.control_dt_s)
         ik = LegIK(ctl)
-        servo = ServoCommand(ctl)
         carry_torque = sc.actuation == "series-elastic"
-        data.ctrl[:] = servo.targets(ctl.stand_qpos) if carry_torque else ctl.stand_qpos[ctl.joint_qpos]
-        schedule = None  # stiff servos: one target per physics step of the period
-        info = robot_info(ctl, sc.control_dt_s, sc.actuation)
+        servo = ServoCommand(ctl) if carry_torque else None
+        stiff = None if carry_torque else StiffJoints(sim)
+        if servo is not None:
+            data.ctrl[:] = servo.targets(ctl.stand_qpos)
+        info = robot_info(ctl, sc.control_dt_s)
         probe = TruthProbe(sim)
         falls = FallClassifier(sim, probe, float(data.xpos[sim.pelvis][2]))
         controller = self.controller
@@ -150,6 +151,8 @@ class Simulation:
         zero3 = np.zeros(3)
         started = time.perf_counter()
         for tick in range(ticks):
+            if stiff is not None:
+                stiff.save(data)
             mujoco.mj_step1(model, data)
             truth_now = probe.read(data, contact=(np.full(2, np.nan), 0.0))  # kinematics of this instant
             qpos_now = data.qpos.copy()
@@ -162,13 +165,16 @@ class Simulation:
             qvel, qacc = ik.motion(reference)
             if carry_torque:  # series-elastic: the targets carry the commanded motion's torque
                 data.ctrl[:] = servo.targets(ik.configuration, qvel, qacc)
-            else:  # stiff: position servos tracking the IK's joint references alone (the paper's Fig. 1)
-                schedule = servo.tracking_targets(ik.configuration, qvel, qacc, sc.control_dt_s, sc.substeps)
-                data.ctrl[:] = schedule[0]
+                targets = data.ctrl.copy()
+            else:  # stiff: joints tracking the IK's references alone (the paper's Fig. 1)
+                schedule = tracking_schedule(ctl, ik.configuration, qvel, qacc, sc.control_dt_s, sc.substeps)
+                targets = schedule[0][-1]
             t3 = time.perf_counter_ns()
             now = float(data.time)
             force = self._disturb(data)
             mujoco.mj_step2(model, data)
+            if stiff is not None:
+                stiff.limit(data)
             contacts = probe.floor_contacts(data)
             zmp_true, force_z = probe.contact_pressure(data, contacts)  # forces of the same instant
             truth = replace(truth_now, zmp_m=zmp_true, contact_force_z_n=force_z)
@@ -190,11 +196,13 @@ class Simulation:
                 "torso_roll_est_rad": state.torso_roll_rad,
                 "torso_pitch_rate_est_rad_s": state.torso_pitch_rate_rad_s,
                 "torso_roll_rate_est_rad_s": state.torso_roll_rate_rad_s,
+                "support_tilt_est_rad": state.support_tilt_rad,
                 "pelvis_ref_m": reference.pelvis_position_m,
                 "torso_pitch_ref_rad": reference.torso_pitch_rad,
                 "torso_roll_ref_rad": reference.torso_roll_rad,
                 "joint_positions_rad": state.joint_positions_rad,
-                "joint_targets_rad": data.ctrl.copy(),
+                "joint_targets_rad": targets,
+                "joint_torques_nm": data.actuator_force.copy() if stiff is None else stiff.torques(data),
                 "push_force_n": force,
                 "ball_momentum_ns": self.ball.momentum(data) if self.ball is not None else zero3,
                 "contact_force_z_n": truth.contact_force_z_n,
@@ -212,10 +220,15 @@ class Simulation:
                 fell_at = now
                 break
             for step in range(1, sc.substeps):
-                if schedule is not None:
-                    data.ctrl[:] = schedule[step]
+                if stiff is not None:
+                    stiff.track(schedule[0][step - 1], schedule[1][step - 1])
+                    stiff.save(data)
                 self._disturb(data)
                 mujoco.mj_step(model, data)
+                if stiff is not None:
+                    stiff.limit(data)
+            if stiff is not None:  # the next tick's first step, whose constraints mj_step1 builds before the controller runs
+                stiff.track(schedule[0][-1], schedule[1][-1])
             if progress is not None and tick % 100 == 0:
                 progress(float(data.time))
         wall = time.perf_counter() - started
