@@ -111,15 +111,20 @@ class StiffJoints:
         self._slipping = np.zeros(self.equalities.size, dtype=bool)
         self._slip_torque = np.zeros(self.equalities.size)
 
-    def track(self, target_rad: FloatArray, rate_rad_s: FloatArray) -> None:
-        """Move the joints' targets to the reference (q, q̇) for the end of the current physics step.
+    def constraint_targets(self, target_rad: FloatArray, rate_rad_s: FloatArray) -> FloatArray:
+        """The constraint targets (rad) that track the references (q, q̇): q + lead·q̇, same shape."""
+        return target_rad + self.lead_s * rate_rad_s
+
+    def hold(self, constraint_target_rad: FloatArray) -> None:
+        """Move the joints' constraint targets (from :meth:`constraint_targets`) for the end of the current
+        physics step.
 
         The target takes effect in the next physics step: every target is one
         step late, uniformly, so the motion has no kink at
         the control period's edges (a 200 Hz kink there, aliased by the 5 ms
         sampling, put the measured ZMP at the heel while the CoM moved gently).
         """
-        self.model.eq_data[self.equalities, 0] = target_rad + self.lead_s * rate_rad_s
+        self.model.eq_data[self.equalities, 0] = constraint_target_rad
 
     def save(self, data: mujoco.MjData) -> None:
         """Remember the state a step starts from (call before ``mj_step`` or ``mj_step1``)."""

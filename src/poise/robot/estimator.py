@@ -33,7 +33,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from poise.geometry import convex_hull
+from poise.robot.limits import Limits
 from poise.robot.model import RobotModel
+from poise.robot.plausibility import Plausibility
 from poise.robot.sensors import SensorReadings
 
 FloatArray = NDArray[np.float64]
@@ -48,13 +50,10 @@ class EstimatorParams:
             floor the compliant stabilizer's authors used.
         velocity_cutoff_hz: low-pass cut-off of the CoM velocity and torso rates (Hz);
             50 Hz keeps the lag near 3 ms, well inside the 5 ms control period.
-        max_joint_jump_rad: a joint reading that moves more than this in one
-            sample (20 rad/s at 5 ms, beyond any joint's speed) is a sensor glitch.
     """
 
     contact_load_n: float = 10.0
     velocity_cutoff_hz: float = 50.0
-    max_joint_jump_rad: float = 0.1
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,11 +121,14 @@ class Estimator:
         robot: the controller's model of the robot.
         ts: sample time (s).
         params: settings.
+        limits: the physical bounds a plausible reading keeps within (default ``Limits()``).
     """
 
-    def __init__(self, robot: RobotModel, ts: float, params: EstimatorParams | None = None) -> None:
+    def __init__(self, robot: RobotModel, ts: float, params: EstimatorParams | None = None,
+                 limits: Limits | None = None) -> None:
         self.robot = robot
         self.params = params or EstimatorParams()
+        self.plausibility = Plausibility(robot, limits)
         self.ts = ts
         model = robot.model
         self._data = mujoco.MjData(model)
@@ -171,13 +173,10 @@ class Estimator:
         return self.update(readings)
 
     def update(self, readings: SensorReadings) -> RobotState:
-        """The estimate for this sample (the last good one, flagged, if the readings are faulty)."""
-        fault = readings.first_non_finite()
+        """The estimate for this sample (the last good one, flagged, if the readings are implausible)."""
         last = self._last
-        if fault is None and last is not None:
-            jump = np.abs(readings.joint_positions_rad - last.joint_positions_rad).max()
-            if jump > self.params.max_joint_jump_rad:
-                fault = f"joint_positions_rad jumped {jump:.3f} rad in one sample"
+        fault = self.plausibility.fault(readings) if last is None else self.plausibility.fault(
+            readings, last.joint_positions_rad, max(readings.time_s - last.time_s, self.ts))
         if fault is not None:
             if last is None:
                 raise ValueError(f"cannot start the estimator on faulty readings: {fault}")

@@ -32,8 +32,10 @@ CHANNELS: dict[str, tuple[tuple[int | str | None, ...], str]] = {
     "torso_pitch_ref_rad": ((), "torso pitch reference (rad)"),
     "torso_roll_ref_rad": ((), "torso roll reference (rad)"),
     "joint_positions_rad": ((None,), "joint encoders (rad), actuator order"),
-    "joint_targets_rad": ((None,), "joint servo targets (rad): series-elastic, the IK solution plus the commanded"
-                                   " motion's torques over k_p; stiff, the IK reference at the period's end"),
+    "joint_targets_rad": ((None,), "joint targets as they reach the joints, after the last guard (rad):"
+                                   " series-elastic, the IK solution plus the commanded motion's torques over k_p;"
+                                   " stiff, the motors' constraint target at the period's end (the IK reference"
+                                   " plus its lead)"),
     "joint_torques_nm": ((None,), "torque each joint's actuator applies (N·m): series-elastic, the servo's;"
                                   " stiff, the joint motor's constraint force"),
     "push_force_n": ((3,), "applied push force (N)"),
@@ -46,6 +48,8 @@ CHANNELS: dict[str, tuple[tuple[int | str | None, ...], str]] = {
     "ik_us": ((), "inverse kinematics and servo command time (µs)"),
     "sensor_fault": ((), "readings flagged faulty this sample (0/1)"),
     "qp_infeasible": ((), "the stabilizer's QP was infeasible this sample (0/1)"),
+    "target_guarded": ((), "the last guard changed a joint target this period: non-finite, out of range"
+                           " or too fast (0/1)"),
     "qpos": (("nq",), "the simulator's full configuration, for replay and video"),
 }
 

@@ -6,8 +6,12 @@ Each control period:
    the current state (encoders, IMU orientation and gyro); the ankle F/T
    sensors and the accelerometer are acceleration-stage sensors and come
    from the previous physics step (1 ms old at 1 kHz, like a sensor's latency);
-2. sensors → estimator → stabilizer → IK → servo targets that carry the
-   torques of the commanded motion (:mod:`poise.robot.servo`);
+2. sensors → estimator (which rejects implausible readings) → stabilizer →
+   IK → servo targets that carry the torques of the commanded motion
+   (:mod:`poise.robot.servo`), through the last guard
+   (:class:`~poise.robot.target_guard.TargetGuard`: finite, within the joint
+   ranges, at most the maximum joint speed; for stiff joints on every
+   physics step's constraint target);
 3. ``mj_step2`` with the disturbances of this instant, then the remaining
    physics steps of the period with ``mj_step``;
 4. ground truth of the period's first instant (kinematics after ``mj_step1``,
@@ -37,9 +41,11 @@ from poise.robot.actuation import StiffJoints, add_stiff_joints
 from poise.robot.servo import ServoCommand, tracking_schedule
 from poise.robot.ik import LegIK
 from poise.robot.info import robot_info
+from poise.robot.limits import Limits
 from poise.robot.model import RobotModel
 from poise.robot.registry import robot_spec
 from poise.robot.sensors import SensorReader
+from poise.robot.target_guard import TargetGuard
 from poise.sim.disturbances import Ball, Push, add_ball, resolve_point
 from poise.sim.falls import FallClassifier
 from poise.sim.log import RunLog
@@ -61,6 +67,7 @@ class RunResult:
         info: what the controller knew of the robot.
         wall_time_s: wall-clock time of the loop.
         infeasible_samples, fault_samples: the stabilizer's counts.
+        target_guard_samples: control periods in which the last guard changed a joint target.
     """
 
     scenario: Scenario
@@ -72,6 +79,7 @@ class RunResult:
     wall_time_s: float
     infeasible_samples: int
     fault_samples: int
+    target_guard_samples: int
 
     @property
     def simulated_s(self) -> float:
@@ -136,6 +144,7 @@ class Simulation:
         stiff = None if carry_torque else StiffJoints(sim)
         if servo is not None:
             data.ctrl[:] = servo.targets(ctl.stand_qpos)
+        guard = self._target_guard(data)
         info = robot_info(ctl, sc.control_dt_s)
         probe = TruthProbe(sim)
         falls = FallClassifier(sim, probe, float(data.xpos[sim.pelvis][2]))
@@ -151,6 +160,7 @@ class Simulation:
         zero3 = np.zeros(3)
         started = time.perf_counter()
         for tick in range(ticks):
+            guarded_before = guard.interventions
             if stiff is not None:
                 stiff.save(data)
             mujoco.mj_step1(model, data)
@@ -164,11 +174,12 @@ class Simulation:
             solution = ik.solve(reference)
             qvel, qacc = ik.motion(reference)
             if carry_torque:  # series-elastic: the targets carry the commanded motion's torque
-                data.ctrl[:] = servo.targets(ik.configuration, qvel, qacc)
+                data.ctrl[:] = guard(servo.targets(ik.configuration, qvel, qacc))
                 targets = data.ctrl.copy()
             else:  # stiff: joints tracking the IK's references alone (the paper's Fig. 1)
                 schedule = tracking_schedule(ctl, ik.configuration, qvel, qacc, sc.control_dt_s, sc.substeps)
-                targets = schedule[0][-1]
+                commands = [guard(c) for c in stiff.constraint_targets(*schedule)]  # one per physics step
+                targets = commands[-1]
             t3 = time.perf_counter_ns()
             now = float(data.time)
             force = self._disturb(data)
@@ -213,6 +224,7 @@ class Simulation:
                 "ik_us": (t3 - t2) / 1e3,
                 "sensor_fault": float(state.fault is not None),
                 "qp_infeasible": float(infeasible > 0),
+                "target_guarded": float(guard.interventions > guarded_before),
                 "qpos": qpos_now,
             })
             reason = falls.check(data, truth, contacts)
@@ -221,14 +233,14 @@ class Simulation:
                 break
             for step in range(1, sc.substeps):
                 if stiff is not None:
-                    stiff.track(schedule[0][step - 1], schedule[1][step - 1])
+                    stiff.hold(commands[step - 1])
                     stiff.save(data)
                 self._disturb(data)
                 mujoco.mj_step(model, data)
                 if stiff is not None:
                     stiff.limit(data)
             if stiff is not None:  # the next tick's first step, whose constraints mj_step1 builds before the controller runs
-                stiff.track(schedule[0][-1], schedule[1][-1])
+                stiff.hold(commands[-1])
             if progress is not None and tick % 100 == 0:
                 progress(float(data.time))
         wall = time.perf_counter() - started
@@ -244,7 +256,18 @@ class Simulation:
             wall_time_s=wall,
             infeasible_samples=controller.infeasible_samples,
             fault_samples=controller.fault_samples,
+            target_guard_samples=int(np.count_nonzero(log.arrays()["target_guarded"])),
         )
+
+    def _target_guard(self, data: mujoco.MjData) -> TargetGuard:
+        """The last guard for this run's actuation: per control period on the servos' targets, per
+        physics step on the stiff motors' constraint targets, from the targets the joints hold now."""
+        sc, sim = self.scenario, self.sim_robot
+        stiff = sc.actuation == "stiff"
+        period = sc.physics_dt_s if stiff else sc.control_dt_s
+        initial = sim.stand_qpos[sim.joint_qpos] if stiff else data.ctrl
+        return TargetGuard(sim.joint_range[:, 0], sim.joint_range[:, 1], Limits().max_joint_speed_rad_s * period,
+                           initial)
 
     def _disturb(self, data: mujoco.MjData) -> FloatArray:
         """Apply this instant's disturbances; the push force (N) for the log."""
