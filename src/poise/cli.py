@@ -180,7 +180,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print(f"  torso pitch max {m['torso_pitch_max_deg']:.2f}°, roll max {m['torso_roll_max_deg']:.2f}°, "
           f"CoM deviation max {m['com_dev_max_m'] * 100:.1f} cm, settling {settle}, "
           f"final offset {m['com_final_offset_m'] * 1000:.1f} mm, ZMP margin min {m['zmp_margin_min_m'] * 1000:.1f} mm")
-    print(f"  {m['qp_infeasible_samples']} infeasible QP samples, tick {m['tick_time_median_us']:.0f} µs median, "
+    print(f"  {record['sensor_fault_samples']} faulty sensor samples, {record['target_guard_samples']} guarded joint-target"
+          f" periods; {m['qp_infeasible_samples']} infeasible QP samples, tick {m['tick_time_median_us']:.0f} µs median, "
           f"{m['real_time_factor']:.1f}× real time" + (f"; wrote {out}" if out is not None else ""))
     if video is not None:
         print(f"wrote {video}")

@@ -61,6 +61,7 @@ def metrics_record(outcome: RunOutcome) -> dict[str, object]:
     record["fall_time_s"] = result.fall_time_s
     record["fall_reason"] = result.fall_reason
     record["sensor_fault_samples"] = result.fault_samples
+    record["target_guard_samples"] = result.target_guard_samples
     return json_ready(record)  # type: ignore[return-value]
 
 
