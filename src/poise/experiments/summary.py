@@ -15,6 +15,7 @@ END = "<!-- reproduce:end -->"
 ACTUATIONS = (("series-elastic", "", "series-elastic joints"), ("stiff", "-stiff", "stiff joints"))
 #: Orderings of the paper's section IV, by torso pitch under its push at the neck.
 ORDERINGS = (("zmp", "open-loop", "compliant"), ("integrated-ni", "integrated", "attitude"))
+OPEN_LOOP_ROW = "max orientation change, open loop"
 PAPER_PUSH_CONTROLLERS = ("open-loop", "zmp", "attitude", "compliant", "integrated-ni", "integrated")
 
 
@@ -62,6 +63,31 @@ def summary_lines(document: Mapping) -> list[str]:
         ball = _outcomes(document, suffix, ("integrated", "open-loop"), ("fig5",))
         lines.append(f"With {label}, the soft push (73 N for 1 s at the pelvis): {soft}; the ball (2 kg at 5 m/s): "
                      f"{ball}.")
+        key = "why" + suffix.replace("-", "_")
+        cause = next((r[key] for r in rows if r["quantity"] == OPEN_LOOP_ROW and r.get(key)), None)
+        if cause:
+            lines.append(f"With {label}, why the open loop differs from the paper's under its push, measured: {cause}.")
+    lines += _capacity_lines(document)
+    return lines
+
+
+def _capacity_lines(document: Mapping) -> list[str]:
+    """The capacity map at the neck (forward, backward) and the held pushes, beside their bounds (full runs)."""
+    lines = []
+    capacity = document.get("capacity")
+    if capacity:
+        directions = list(capacity["directions_deg"])
+        ahead, behind = directions.index(0.0), directions.index(180.0)
+        values = ", ".join(f"{name} {v[ahead]:.1f} and {v[behind]:.1f}" for name, v in capacity["controllers"].items())
+        bound = capacity["finite_push_bound_ns"]
+        lines.append(f"The largest 0.1 s half-sine push survived at the neck, forward and backward (N·s, to "
+                     f"{capacity['tolerance_ns']:g}): {values}; the feet-flat capture bound for such a push there: "
+                     f"{bound[ahead]:.1f} and {bound[behind]:.1f}.")
+    for body, held in document.get("held_push", {}).items():
+        values = ", ".join(f"{name} {v[0]:.0f} N" for name, v in held["controllers"].items())
+        lines.append(f"Held {held['push']['duration_s']:g} s forward at the {body} (to {held['tolerance_n']:g} N): "
+                     f"{values}; the feet allow {held['held_force_bound_n'][0]:.1f} N with the CoM over the ankles, "
+                     f"{held['held_force_bound_far_edge_n'][0]:.1f} N with it at the heel.")
     return lines
 
 

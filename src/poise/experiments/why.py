@@ -89,9 +89,12 @@ def rebound_energy(outcome: RunOutcome) -> str:
     away = scenario.disturbance_direction_deg + (180.0 if sign > 0 else 0.0)
     z, d = info.com_height_m, geometry.reach_m(away)
     barrier = info.mass_kg * GRAVITY_M_S2 * (math.hypot(z, d) - z)
-    return (f"at its first turn it had {energy[first]:.2f} J above standing; the way back and the landing on its "
-            f"soles took {energy[first] - energy[settled]:.2f} J and left {energy[settled]:.2f} J, against the "
-            f"{barrier:.2f} J that tips it over the other edge, {100 * d:.0f} cm from the CoM")
+    lost = energy[first] - energy[settled]
+    way_back = (f"the way back and the landing on its soles took {lost:.2f} J" if lost >= 0.0 else
+                f"on the way back its motors added {-lost:.2f} J")
+    return (f"at its first turn it had {energy[first]:.2f} J above standing; {way_back} and left "
+            f"{energy[settled]:.2f} J, against the {barrier:.2f} J that tips it over the other edge, "
+            f"{100 * d:.0f} cm from the CoM")
 
 
 def rocking_share(outcome: RunOutcome) -> str:
