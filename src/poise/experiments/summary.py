@@ -64,7 +64,7 @@ def summary_lines(document: Mapping) -> list[str]:
         lines.append(f"With {label}, the soft push (73 N for 1 s at the pelvis): {soft}; the ball (2 kg at 5 m/s): "
                      f"{ball}.")
         key = "why" + suffix.replace("-", "_")
-        cause = next((r[key] for r in rows if r["quantity"] == OPEN_LOOP_ROW and r.get(key)), None)
+        cause = next((r[key] for r in rows if r.get("quantity") == OPEN_LOOP_ROW and r.get(key)), None)
         if cause:
             lines.append(f"With {label}, why the open loop differs from the paper's under its push, measured: {cause}.")
     lines += _capacity_lines(document)
