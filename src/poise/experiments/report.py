@@ -169,10 +169,11 @@ def _parameters() -> str:
     from poise.control.zmp import ZmpParams
     from poise.robot.estimator import EstimatorParams
     from poise.robot.ik import IkParams
+    from poise.robot.limits import Limits
     from poise.robot.wrench import WrenchLimits
 
     blocks = []
-    for cls in (ZmpParams, AttitudeParams, EstimatorParams, IkParams, WrenchLimits):
+    for cls in (ZmpParams, AttitudeParams, EstimatorParams, IkParams, WrenchLimits, Limits):
         fields = ", ".join(f"{k} = {v!r}" for k, v in dataclasses.asdict(cls()).items())
         blocks.append(f"<li><code>{cls.__name__}</code>: {html.escape(fields)}</li>")
     return "<ul>" + "".join(blocks) + "</ul>"
