@@ -290,7 +290,7 @@ def test_add_parser_registers_sweep_with_a_handler(capsys: pytest.CaptureFixture
     add_parser(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(["sweep", "robustness", "--out", "unused", "--dry-run"])
     assert args.handler(args) == 0
-    assert "216 runs" in capsys.readouterr().out
+    assert "594 runs" in capsys.readouterr().out
 
 
 def test_unreachable_schedulers_fail_fast_on_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

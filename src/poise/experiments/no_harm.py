@@ -3,10 +3,10 @@
 A stabilizer exists to do better than standing still. Over a sweep's rows
 (``poise sweep no-harm``), a *case* is one push (point, shape, duration,
 direction, peak); a controller *harms* in a case when it fell there and the
-open loop stood. For each push point, shape and direction the grid
-capacity of a run set is the largest peak below which every tried peak was
-survived; a controller's *margin* there is its grid capacity over the open
-loop's. Beside them, what physics allows (:mod:`poise.physics`): the
+open loop stood (the cases of :mod:`poise.experiments.versus_open_loop`).
+For each push point, shape and direction the grid capacity of a run set is
+the largest peak below which every tried peak was survived; a controller's
+*margin* there is its grid capacity over the open loop's. Beside them, what physics allows (:mod:`poise.physics`): the
 capture-point bound for the push's duration at its height, or the force
 held with the CoM over the ankles.
 
@@ -18,9 +18,7 @@ with the open loop's grid capacity and the bound drawn over it).
 
 from __future__ import annotations
 
-import json
 import math
-import sqlite3
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -28,12 +26,20 @@ from pathlib import Path
 
 import numpy as np
 
-from poise.io import atomic_output
+from poise.experiments.versus_open_loop import (
+    OPEN_LOOP,
+    OpenLoopComparisonError,
+    pair_with_open_loop,
+    push_bounds_n,
+    read_rows,
+    single_robot,
+)
+from poise.io import write_study
 
-OPEN_LOOP = "open-loop"
+__all__ = ["NoHarmError", "OPEN_LOOP", "PushKind", "analyse", "grid_capacity", "no_harm_report", "read_rows"]
 
 
-class NoHarmError(ValueError):
+class NoHarmError(OpenLoopComparisonError):
     """The rows cannot be read as a no-harm study (one line)."""
 
 
@@ -51,18 +57,6 @@ class PushKind:
         return f"{self.body}, {self.shape} {self.duration_s:g} s"
 
 
-def read_rows(db_path: str | Path) -> list[dict[str, object]]:
-    """The finished rows of a sweep's ``runs`` table."""
-    connection = sqlite3.connect(Path(db_path))
-    connection.row_factory = sqlite3.Row
-    try:
-        return [dict(r) for r in connection.execute("SELECT * FROM runs WHERE status = 'ok'")]
-    except sqlite3.OperationalError:
-        raise NoHarmError(f"{db_path}: no table 'runs'") from None
-    finally:
-        connection.close()
-
-
 def grid_capacity(outcomes: Mapping[float, bool]) -> float:
     """The largest peak below which every tried peak was survived (0 if the smallest fell).
 
@@ -77,24 +71,38 @@ def grid_capacity(outcomes: Mapping[float, bool]) -> float:
     return capacity
 
 
+def _kind(row: Mapping[str, object]) -> PushKind:
+    return PushKind(str(row["push_body"]), str(row["push_shape"]), float(row["push_duration_s"]))
+
+
+def _harm(row: Mapping[str, object]) -> dict[str, object]:
+    kind = _kind(row)
+    return {"controller": str(row["controller"]), "push": kind.label, "body": kind.body, "shape": kind.shape,
+            "duration_s": kind.duration_s, "direction_deg": float(row["push_direction_deg"]),
+            "peak_n": float(row["push_peak_n"])}
+
+
 def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
-    """Harms, margins and counts of a no-harm study's rows (see the module docstring)."""
+    """Harms, margins and counts of a no-harm study's rows (see the module docstring).
+
+    The cases and harms are :func:`~poise.experiments.versus_open_loop.pair_with_open_loop`'s.
+    """
+    rows = [r for r in rows if r.get("push_peak_n") is not None]
     table: dict[tuple[PushKind, float], dict[str, dict[float, bool]]] = defaultdict(lambda: defaultdict(dict))
     for row in rows:
-        if row.get("push_peak_n") is None:
-            continue
-        kind = PushKind(str(row["push_body"]), str(row["push_shape"]), float(row["push_duration_s"]))
-        table[(kind, float(row["push_direction_deg"]))][str(row["controller"])][float(row["push_peak_n"])] = \
+        table[(_kind(row), float(row["push_direction_deg"]))][str(row["controller"])][float(row["push_peak_n"])] = \
             bool(row["fell"])
     if not table:
         raise NoHarmError("no push runs in the rows")
     controllers = sorted({c for per in table.values() for c in per} - {OPEN_LOOP})
     if not any(OPEN_LOOP in per for per in table.values()):
         raise NoHarmError("the study has no open-loop runs to compare with")
-    harms: list[dict[str, object]] = []
+    paired, _ = pair_with_open_loop(rows)
+    harms = [_harm(c.row) for c in paired if c.harm]
+    harms.sort(key=lambda h: (h["push"], h["direction_deg"], h["controller"], h["peak_n"]))
+    cases = len(paired)
     margins: dict[str, dict[str, list[float]]] = {c: defaultdict(list) for c in controllers}
     capacities: dict[str, dict[str, dict[str, float]]] = defaultdict(lambda: defaultdict(dict))
-    cases = 0
     for (kind, direction), per in sorted(table.items(), key=lambda item: (item[0][0].label, item[0][1])):
         reference = per.get(OPEN_LOOP)
         if reference is None:
@@ -103,14 +111,6 @@ def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
         capacities[kind.label][OPEN_LOOP][f"{direction:g}"] = open_capacity
         for controller in controllers:
             outcomes = per.get(controller, {})
-            for peak, fell in sorted(outcomes.items()):
-                if peak not in reference:
-                    continue
-                cases += 1
-                if fell and not reference[peak]:
-                    harms.append({"controller": controller, "push": kind.label, "body": kind.body,
-                                  "shape": kind.shape, "duration_s": kind.duration_s,
-                                  "direction_deg": direction, "peak_n": peak})
             capacity = grid_capacity(outcomes)
             capacities[kind.label][controller][f"{direction:g}"] = capacity
             if open_capacity > 0.0:
@@ -127,22 +127,13 @@ def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
 def physical_bounds(robot: str, analysis: Mapping[str, object],
                     rows: Sequence[Mapping[str, object]]) -> dict[str, dict[str, float]]:
     """Per push kind and direction, the bound in the peak's unit (N): capture point or held force."""
-    from poise.experiments.capacity import peak_for_impulse, support_geometry
-
-    kinds = {(str(r["push_body"]), str(r["push_shape"]), float(r["push_duration_s"])) for r in rows
-             if r.get("push_peak_n") is not None}
-    geometries = {body: support_geometry(robot, body) for body, _, _ in kinds}
-    bounds: dict[str, dict[str, float]] = {}
-    for body, shape, duration in sorted(kinds):
-        kind = PushKind(body, shape, duration)
-        directions = sorted({float(d) for d in analysis["grid_capacity_n"][kind.label][OPEN_LOOP]})
-        geometry = geometries[body]
-        if shape == "constant":
-            bounds[kind.label] = {f"{d:g}": geometry.held_force_bounds_n(d)[0] for d in directions}
-        else:
-            bounds[kind.label] = {f"{d:g}": peak_for_impulse(geometry.impulse_bounds_ns(d, duration)[2], duration)
-                                  for d in directions}
-    return bounds
+    kinds = {_kind(r) for r in rows if r.get("push_peak_n") is not None}
+    pushes = [(kind.body, kind.shape, kind.duration_s, float(d)) for kind in kinds
+              for d in analysis["grid_capacity_n"][kind.label][OPEN_LOOP]]
+    bounds: dict[str, dict[str, float]] = defaultdict(dict)
+    for (body, shape, duration, direction), bound in push_bounds_n(robot, pushes).items():
+        bounds[PushKind(body, shape, duration).label][f"{direction:g}"] = bound
+    return dict(bounds)
 
 
 def markdown(analysis: Mapping[str, object], bounds: Mapping[str, Mapping[str, float]]) -> str:
@@ -171,7 +162,7 @@ def markdown(analysis: Mapping[str, object], bounds: Mapping[str, Mapping[str, f
 def figure(rows: Sequence[Mapping[str, object]], analysis: Mapping[str, object],
            bounds: Mapping[str, Mapping[str, float]], path: Path) -> None:
     """A panel per controller (rows) and push kind (columns): survived, fell, harmed."""
-    from poise.experiments.plots import _pyplot
+    from poise.experiments.plots import _pyplot, save_figure
 
     plt = _pyplot()
     controllers, kinds = analysis["controllers"], analysis["kinds"]
@@ -180,7 +171,7 @@ def figure(rows: Sequence[Mapping[str, object]], analysis: Mapping[str, object],
     fell: dict[tuple[str, str, float, float], bool] = {}
     for r in rows:
         if r.get("push_peak_n") is not None:
-            kind = PushKind(str(r["push_body"]), str(r["push_shape"]), float(r["push_duration_s"]))
+            kind = _kind(r)
             fell[(str(r["controller"]), kind.label, float(r["push_direction_deg"]), float(r["push_peak_n"]))] = \
                 bool(r["fell"])
     harmed = {(h["controller"], h["push"], h["direction_deg"], h["peak_n"]) for h in analysis["harms"]}
@@ -208,25 +199,14 @@ def figure(rows: Sequence[Mapping[str, object]], analysis: Mapping[str, object],
     fig.suptitle("Green: stood; grey ×: fell (so did the open loop); red X: fell where the open loop stood. "
                  "Line: the open loop's grid capacity; dotted: the physical bound", fontsize=8)
     fig.tight_layout()
-    with atomic_output(path) as tmp:
-        fig.savefig(tmp, dpi=100, format="png")
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def no_harm_report(db_path: str | Path, out_dir: str | Path) -> list[Path]:
     """Write ``no_harm.png``, ``no_harm.md`` and ``no_harm.json`` (last: complete) from a sweep's rows."""
     rows = read_rows(db_path)
     analysis = analyse(rows)
-    robots = {str(r["robot"]) for r in rows}
-    if len(robots) != 1:
-        raise NoHarmError(f"the rows hold {len(robots)} robots; a no-harm study is of one")
-    robot = robots.pop()
+    robot = single_robot(rows, NoHarmError)
     bounds = physical_bounds(robot, analysis, rows)
-    out = Path(out_dir)
-    png, md, js = out / "no_harm.png", out / "no_harm.md", out / "no_harm.json"
-    figure(rows, analysis, bounds, png)
-    with atomic_output(md) as tmp:
-        tmp.write_text(markdown(analysis, bounds))
-    with atomic_output(js) as tmp:
-        tmp.write_text(json.dumps({"robot": robot, **analysis, "bound_n": bounds}, indent=2) + "\n")
-    return [png, md, js]
+    return write_study(out_dir, "no_harm", lambda png: figure(rows, analysis, bounds, png), markdown(analysis, bounds),
+                       {"robot": robot, **analysis, "bound_n": bounds})

@@ -978,7 +978,8 @@ def study_figures(db_path: str | Path, out_dir: str | Path, factors: Sequence[st
     for j, factor in enumerate(factors):
         levels = sorted({r[factor] for r in rows if r[factor] is not None})
         for controller, strength in series:
-            label = controller if not by_robust else f"{controller}, robust {strength if strength is not None else 'default'}"
+            label = controller if not by_robust or (strength is None and controller == "open-loop") else \
+                f"{controller}, robust {strength if strength is not None else 'default'}"
             survival, settling = [], []
             for level in levels:
                 at = [r for r in rows if r["controller"] == controller and r[factor] == level
@@ -988,8 +989,9 @@ def study_figures(db_path: str | Path, out_dir: str | Path, factors: Sequence[st
                 times = [r["com_settling_time_s"] for r in up if r["com_settling_time_s"] is not None]
                 settling.append(float(np.mean(times)) if times else np.nan)
             style = "o--" if by_robust and strength == 0.0 else "o-"
-            axes[0, j].plot(levels, survival, style, label=label)
-            axes[1, j].plot(levels, settling, style, label=label)
+            reference = {"color": "k", "lw": 2.0} if controller == "open-loop" else {}  # what a controller must beat
+            axes[0, j].plot(levels, survival, style, label=label, **reference)
+            axes[1, j].plot(levels, settling, style, label=label, **reference)
         title = factor.removeprefix("mismatch_").removeprefix("sensors_").replace("_", " ")
         axes[0, j].set_title(title)
         axes[1, j].set_xlabel(f"{title} (× nominal)" if factor.startswith("mismatch_") else title)
@@ -1009,18 +1011,26 @@ def study_figures(db_path: str | Path, out_dir: str | Path, factors: Sequence[st
 
 
 def _figures(plan: SweepPlan, db_path: Path, out_dir: Path) -> list[Path]:
-    """The study's figures: the no-harm report when the open loop is among the controllers and the
-    push's peak varies (:mod:`poise.experiments.no_harm`), else survival against the mismatch factors."""
+    """The study's figures. With the open loop among the controllers: survival against the mismatch and
+    sensing factors and each controller against the open loop (:mod:`poise.experiments.versus_open_loop`)
+    when such a factor varies, else the no-harm report when the push's peak varies
+    (:mod:`poise.experiments.no_harm`). Otherwise survival against the factors alone."""
     if len({run.scenario.robust_mode for run in plan.runs}) > 1:  # robust vs nominal vs λ-matched nominal
         from poise.experiments.robust_vs_penalty import robust_vs_penalty_report
 
         return robust_vs_penalty_report(db_path, out_dir)
     controllers = {run.scenario.controller for run in plan.runs}
     peaks = {run.scenario.push.peak_n for run in plan.runs if run.scenario.push is not None}
-    if "open-loop" in controllers and len(controllers) > 1 and len(peaks) > 1:
-        from poise.experiments.no_harm import no_harm_report
+    if "open-loop" in controllers and len(controllers) > 1:
+        columns = [scenario_columns(run.scenario) for run in plan.runs]
+        if any(len({c[k] for c in columns}) > 1 for k in columns[0] if k.startswith(("mismatch_", "sensors_"))):
+            from poise.experiments.versus_open_loop import versus_open_loop_report
 
-        return no_harm_report(db_path, out_dir)
+            return study_figures(db_path, out_dir) + versus_open_loop_report(db_path, out_dir)
+        if len(peaks) > 1:
+            from poise.experiments.no_harm import no_harm_report
+
+            return no_harm_report(db_path, out_dir)
     return study_figures(db_path, out_dir)
 
 
@@ -1036,8 +1046,9 @@ def _configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--resume", action="store_true", help="skip the runs already in DIR/results.sqlite")
     parser.add_argument("--save-logs", action="store_true", help="also write each run's time series to DIR/logs/<run_id>.npz")
     parser.add_argument("--figures", action="store_true",
-                        help="draw the study's figures: DIR/no_harm.{png,md,json} for a study against the open loop,"
-                             " else DIR/robustness.png (survival and settling against each mismatch factor)")
+                        help="draw the study's figures: DIR/robustness.png (survival and settling against each"
+                             " mismatch or sensing factor), with DIR/versus_open_loop.{png,md,json} when the open loop"
+                             " is a row; DIR/no_harm.{png,md,json} for a study of push peaks against the open loop")
     parser.add_argument("--dry-run", action="store_true", help="validate and count the runs, run nothing")
     parser.set_defaults(handler=_cmd_sweep)
 
