@@ -11,28 +11,34 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from poise.experiments.capacity import bisect_threshold, peak_for_impulse, ray_to_edge
+from poise.experiments.capacity import first_failure_threshold, peak_for_impulse, ray_to_edge
 
 SQUARE = np.array([[-0.07, -0.12], [0.13, -0.12], [0.13, 0.12], [-0.07, 0.12]])
 
 
 @pytest.mark.parametrize("threshold", [0.0, 3.3, 11.46, 39.99])
 def test_bisection_finds_a_known_threshold(threshold: float) -> None:
-    """With survival below a known impulse, bisection returns it to within the tolerance, from below."""
+    """With survival below a known impulse, the scan and bisection return it to within the tolerance, from below."""
     calls = []
 
     def survives(j: float) -> bool:
         calls.append(j)
         return j <= threshold
 
-    found = bisect_threshold(survives, 0.0, 40.0, 0.25)
+    found = first_failure_threshold(survives, 2.0, 40.0, 0.25)
     assert threshold - 0.25 <= found <= threshold
-    assert len(calls) <= 1 + math.ceil(math.log2(40.0 / 0.25))
+    assert len(calls) <= math.ceil(threshold / 2.0) + 1 + math.ceil(math.log2(2.0 / 0.25))
+
+
+def test_a_survival_window_above_a_failure_is_not_the_capacity() -> None:
+    """Measured on the integrated controller: it fell at 12.5 N·s and stood at 15 N·s; the capacity is below 12.5."""
+    found = first_failure_threshold(lambda j: j <= 11.9 or 14.5 <= j <= 16.0, 2.0, 40.0, 0.25)
+    assert 11.65 <= found <= 11.9
 
 
 def test_bisection_returns_the_top_when_everything_survives() -> None:
     """A controller that survives the largest tested push gets that value, not more."""
-    assert bisect_threshold(lambda j: True, 0.0, 40.0, 0.5) == 40.0
+    assert first_failure_threshold(lambda j: True, 2.0, 40.0, 0.5) == 40.0
 
 
 def test_ray_to_the_polygon_edge() -> None:

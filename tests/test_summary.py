@@ -31,3 +31,24 @@ def test_an_ordering_holds_only_when_the_pitches_rise_and_nobody_falls() -> None
     fallen = {**rising, "compliant": (45.0, True)}
     assert "zmp < open-loop < compliant does not hold" in summary_lines(_document(fallen))[1]
     assert "fall: compliant" in summary_lines(_document(fallen))[1]
+
+
+def test_readme_states_what_the_committed_no_harm_studies_measured() -> None:
+    from poise.experiments.no_harm import README_BEGIN, README_END, readme_lines
+    from poise.experiments.summary import generated_block
+
+    documents = [json.loads((ROOT / "docs" / "no-harm" / f"{robot}.json").read_text()) for robot in ("coman", "g1")]
+    readme = (ROOT / "README.md").read_text()
+    start, end = readme.index(README_BEGIN), readme.index(README_END) + len(README_END)
+    assert readme[start:end] == generated_block(README_BEGIN, README_END, readme_lines(documents))
+
+
+def test_no_harm_lines_count_each_controllers_harms() -> None:
+    from poise.experiments.no_harm import readme_lines
+
+    document = {"robot": "coman", "cases": 4, "summary": {"zmp": {"harms": 0}, "attitude": {"harms": 1}},
+                "harms": [{"controller": "attitude", "push": "pelvis, half-sine 0.1 s", "direction_deg": 90.0,
+                           "peak_n": 300.0}],
+                "bound_n": {"pelvis, half-sine 0.1 s": {"90": 400.0}}}
+    (line,) = readme_lines([document])
+    assert "zmp 0, attitude 1 times" in line and "90° 300 N (75% of the bound)" in line

@@ -2,11 +2,12 @@
 
 Two kinds of push (``CapacitySettings.profile``):
 
-- ``half-sine``: for each direction θ the peak of a short push (default
-  0.1 s at the neck) is bisected between a push the robot survives and one
-  that topples it, to a tolerance on the impulse J = 2·F·T/π (N·s);
-- ``constant``: the force held for ``hold_s`` (default 2 s, 20 ms ramps) is
-  bisected, to a tolerance in newtons.
+- ``half-sine``: for each direction θ the impulse J = 2·F·T/π (N·s) of a
+  short push (default 0.1 s at the neck) is raised in steps until a push
+  topples the robot, then bisected between the last survived and that one
+  (:func:`first_failure_threshold`);
+- ``constant``: the force held for ``hold_s`` (default 2 s, 20 ms ramps), the
+  same way, in newtons.
 
 Beside them, what physics allows with the feet flat (:mod:`poise.physics`),
 d(θ) the distance from the CoM's ground projection to the support polygon's
@@ -56,9 +57,11 @@ class CapacitySettings:
         at_s: push onset (s).
         settle_s: simulated time after the push ends, for a fall to happen (s).
         tolerance_ns: bisection tolerance of a half sine (N·s).
-        max_impulse_ns: the upper end of a half sine's first bracket (N·s).
+        scan_step_ns: the upward scan's step before the bisection (N·s).
+        max_impulse_ns: the largest half sine tried (N·s).
         tolerance_n: bisection tolerance of a constant push (N).
-        max_force_n: the upper end of a constant push's first bracket (N).
+        scan_step_n: the upward scan's step of a constant push (N).
+        max_force_n: the largest constant push tried (N).
     """
 
     profile: Literal["half-sine", "constant"] = "half-sine"
@@ -69,8 +72,10 @@ class CapacitySettings:
     at_s: float = 1.0
     settle_s: float = 2.9
     tolerance_ns: float = 0.5
+    scan_step_ns: float = 2.0
     max_impulse_ns: float = 40.0
     tolerance_n: float = 2.0
+    scan_step_n: float = 10.0
     max_force_n: float = 200.0
 
     @property
@@ -90,13 +95,22 @@ def peak_for_impulse(impulse_ns: float, duration_s: float) -> float:
     return impulse_ns * math.pi / (2.0 * duration_s)
 
 
-def bisect_threshold(survives: Callable[[float], bool], low: float, high: float, tolerance: float) -> float:
-    """The largest x in [low, high] with survives(x), to ``tolerance``, assuming one threshold.
+def first_failure_threshold(survives: Callable[[float], bool], step: float, high: float, tolerance: float) -> float:
+    """The largest x below the first push that topples the robot, scanning up from 0, to ``tolerance``.
 
-    ``survives(low)`` is taken as true; if ``survives(high)`` is true, ``high`` is returned.
+    Survival need not be monotonic in the push: measured, the integrated
+    controller fell at 12.5 and 13.5 N·s forward at the neck and stood at
+    15 N·s (a plain bisection from [0, 40] returned 15.6). Sizes are tried in
+    ``step``\s up to ``high``; between the last one survived and the first
+    that toppled it the threshold is bisected to ``tolerance``. ``high`` is
+    returned if every size up to it is survived.
     """
-    if survives(high):
-        return high
+    low, size = 0.0, min(step, high)
+    while survives(size):
+        if size >= high:
+            return high
+        low, size = size, min(size + step, high)
+    high = size
     while high - low > tolerance:
         middle = 0.5 * (low + high)
         if survives(middle):
@@ -128,11 +142,11 @@ def _survives(robot: str, controller: str, direction_deg: float, size: float, se
 def direction_capacity(robot: str, controller: str, direction_deg: float, settings: CapacitySettings) -> float:
     """The largest survived push in one direction (N·s for a half sine, N for a constant push)."""
     if settings.profile == "half-sine":
-        high, tolerance = settings.max_impulse_ns, settings.tolerance_ns
+        step, high, tolerance = settings.scan_step_ns, settings.max_impulse_ns, settings.tolerance_ns
     else:
-        high, tolerance = settings.max_force_n, settings.tolerance_n
-    return bisect_threshold(lambda size: _survives(robot, controller, direction_deg, size, settings),
-                            0.0, high, tolerance)
+        step, high, tolerance = settings.scan_step_n, settings.max_force_n, settings.tolerance_n
+    return first_failure_threshold(lambda size: _survives(robot, controller, direction_deg, size, settings),
+                                   step, high, tolerance)
 
 
 @dataclass(frozen=True)

@@ -210,3 +210,29 @@ def no_harm_report(db_path: str | Path, out_dir: str | Path) -> list[Path]:
     bounds = physical_bounds(robot, analysis, rows)
     return write_study(out_dir, "no_harm", lambda png: figure(rows, analysis, bounds, png), markdown(analysis, bounds),
                        {"robot": robot, **analysis, "bound_n": bounds})
+
+
+#: The README's block of the no-harm studies' findings (docs/no-harm/<robot>.json, a test checks it).
+README_BEGIN = "<!-- no-harm:begin (generated from docs/no-harm/*.json by poise.experiments.no_harm.readme_lines) -->"
+README_END = "<!-- no-harm:end -->"
+
+
+def _bound(document: Mapping[str, object], harm: Mapping[str, object]) -> float:
+    """The physical bound (N) of a harm's push kind and direction in a no_harm.json document."""
+    return float(document["bound_n"][harm["push"]][f"{harm['direction_deg']:g}"])
+
+
+def readme_lines(documents: Sequence[Mapping[str, object]]) -> list[str]:
+    """One sentence per robot: every controller's harms among the cases where the open loop stood, and each harm."""
+    lines = []
+    for document in documents:
+        summary = document["summary"]
+        counts = ", ".join(f"{c} {summary[c]['harms']}" for c in sorted(summary, key=lambda c: summary[c]["harms"]))
+        harms = "; ".join(f"{h['controller']} at {h['push']} {h['direction_deg']:g}° {h['peak_n']:g} N "
+                          f"({h['peak_n'] / _bound(document, h):.0%} of the bound)"
+                          for h in sorted(document["harms"], key=lambda h: (h["controller"], h["peak_n"]))
+                          if h["controller"] != "compliant")
+        lines.append(f"On {document['robot']}, in {document['cases']} runs set against the open loop's on the same "
+                     f"push, controllers fell where the open loop stood: {counts} times"
+                     + (f"; besides the compliant stabilizer's: {harms}" if harms else "") + ".")
+    return lines
