@@ -36,8 +36,8 @@ METHOD_NOTES = """
 25 N·m·s/rad of damping, as its SEAs are, driven by a servo command that carries the commanded
 motion's torque (inverse dynamics, contact wrenches shared within the feet's limits). <i>Stiff</i>: the
 paper's assumption (its Fig. 1; ODE joint motors): every joint a constraint that tracks the IK's
-references, solved with the contacts, with no torque feed-forward and no force limit (the peak torque
-over the motors' limit is reported: <code>joint_torque_peak_ratio</code>).</li>
+references, solved with the contacts, with no torque feed-forward; a motor slips at its torque limit, as
+ODE's motors with their force bound do (<code>poise.robot.actuation</code>).</li>
 <li><b>References from the measured state.</b> The paper makes each reference from the measured state plus
 a·Ts²/2. poise's controllers hold their own plan, relaxed toward the measured state
 (<code>poise.control.plan</code>); the torso plan moves the trunk relative to the feet, as the IK realises it.</li>
@@ -83,15 +83,16 @@ def _placement_notes(reproduction) -> str:  # type: ignore[no-untyped-def]
     soft = reproduction.outcomes.get(("fig4", "integrated"))
     if soft is not None:
         push = soft.result.scenario.push
-        limits = []
+        limits, within = [], []
         for body in ("pelvis", "torso", "neck"):
             geometry = support_geometry(soft.result.scenario.robot, body)
             held, _ = geometry.held_force_bounds_n(push.direction_deg)
             limits.append(f"{held:.0f} N at the {body} ({geometry.push_height_m:.2f} m)")
+            within += [body] if push.peak_n <= held else []
         items.append(f"<li><b>The soft push's place.</b> The paper does not say where its {push.peak_n:g} N acted. "
                      "A constant force at height h is held with the feet flat and the CoM over the ankles while "
-                     f"F·h ≤ m·g·d: {', '.join(limits)}. poise applies it at the {html.escape(push.body)}, the "
-                     "only one of these points where it is within that limit.</li>")
+                     f"F·h ≤ m·g·d: {', '.join(limits)}; {push.peak_n:g} N is within that limit at: "
+                     f"{', '.join(within) or 'none of them'}. poise applies it at the {html.escape(push.body)}.</li>")
     for actuation, key in (("series-elastic", "fig5"), ("stiff", "fig5-stiff")):
         ball = reproduction.outcomes.get((key, "open-loop"))
         if ball is None:
