@@ -248,3 +248,16 @@ def test_integrated_rejects_the_scaled_pelvis_push(model: mujoco.MjModel) -> Non
     assert m["torso_pitch_max_deg"] < o["torso_pitch_max_deg"]
     assert open_loop.result.fell or m["com_settling_time_s"] < o["com_settling_time_s"]
     assert math.isfinite(m["zmp_margin_min_m"])
+
+
+def test_a_missing_example_robot_data_says_how_to_install_it_from_a_checkout(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    import importlib.metadata
+
+    from poise.robot.g1 import RobotDataMissing, g1_urdf
+
+    def missing(name: str):  # type: ignore[no-untyped-def]
+        raise importlib.metadata.PackageNotFoundError(name)
+
+    monkeypatch.setattr(importlib.metadata, "distribution", missing)
+    with pytest.raises(RobotDataMissing, match=r"pip install '\.\[robots\]'"):
+        g1_urdf()

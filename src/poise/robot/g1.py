@@ -47,6 +47,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from poise.errors import install_hint
 from poise.robot.ik import rotation_error
 from poise.robot.spec import FootSpec, PushPoint, RobotSpec, SpecError
 
@@ -56,7 +57,7 @@ FloatArray = NDArray[np.float64]
 _ERD_DIST = "example-robot-data"
 _ERD_SHARE = Path("cmeel.prefix") / "share" / "example-robot-data" / "robots"
 G1_URDF = "g1_29dof_rev_1_0.urdf"  # 29 DOF, rubber hands (the other file adds the 3-finger hands)
-INSTALL_HINT = "pip install 'poise[robots]'"
+INSTALL_HINT = install_hint("robots")
 
 
 class RobotDataMissing(SpecError):
@@ -76,12 +77,12 @@ def example_robot_data_dir(robot: str) -> Path:
         dist = importlib.metadata.distribution(_ERD_DIST)
     except importlib.metadata.PackageNotFoundError:
         raise RobotDataMissing(
-            f"{robot} comes from the example-robot-data package, which is not installed: {INSTALL_HINT}"
+            f"{robot} comes from the example-robot-data package, which is not installed; {INSTALL_HINT}"
         ) from None
     folder = Path(str(dist.locate_file(_ERD_SHARE / robot)))
     if not folder.is_dir():
         raise RobotDataMissing(f"example-robot-data {dist.version} has no {robot} (looked in {folder}); "
-                               f"reinstall it: {INSTALL_HINT}")
+                               f"reinstall it; {INSTALL_HINT}")
     return folder
 
 
