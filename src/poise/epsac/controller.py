@@ -50,9 +50,24 @@ from poise.epsac.model import LinearModel
 from poise.epsac.predictor import Predictor
 from poise.epsac.qp import HorizonQP, QpStatus
 from poise.epsac.robust import RobustG, robustify
-from poise.epsac.validation import require_finite, require_int_range
+from poise.epsac.validation import (
+    MAX_HORIZON,
+    as_float_array,
+    as_shape,
+    require_finite,
+    require_int_range,
+    require_real,
+)
 
 FloatArray = NDArray[np.float64]
+
+#: The largest growth ρ(A)^N2 of the plant's free response over the horizon
+#: (ρ the spectral radius of A_d) a controller accepts. Beyond it the
+#: prediction's entries span more than 12 of float64's 16 digits, so the
+#: optimum is lost to rounding (or overflows to inf/NaN). An integrator or a
+#: pendulum's e^{ωTs} ≈ 1.02 over 100 samples grows by 1 or 7; a pole at 2
+#: reaches the limit at N2 = 40.
+MAX_GROWTH = 1e12
 
 #: How a robust strength acts (:class:`Epsac`'s ``robust_via``): the SVD extension, or the matched move penalty.
 RobustVia = Literal["svd", "penalty"]
@@ -145,26 +160,49 @@ class _LinearMaps:
 
 
 def _bound_vector(name: str, value: ArrayLike | None, size: int, default: float) -> FloatArray | float:
-    """A bound given as None (no bound), a scalar, or one value per row (a scalar stays a float)."""
+    """A bound given as None (no bound), a scalar, or one value per row (a scalar stays a float).
+
+    ``default`` is the side's "no bound", −inf for a lower bound and +inf for an
+    upper one: that infinity is accepted anywhere (the entry is unbounded, the
+    same as None), the opposite one (a lower bound of +inf, an upper of −inf:
+    no value meets it) and NaN are refused.
+    """
     if value is None:
         return np.full(size, default)
-    if isinstance(value, (float, int)):
-        if math.isnan(value):
-            raise ValueError(f"{name} must not be NaN")
-        return float(value)
-    vector = np.asarray(value, dtype=float)
+    if isinstance(value, (float, int)) and not isinstance(value, bool):
+        vector = np.float64(value)
+    else:
+        vector = as_float_array(name, value)
+    if np.isnan(vector).any() or (vector == -default).any():
+        raise ValueError(f"{name} must be a number, or {default:+} for no bound (NaN and {-default:+} are refused); "
+                         f"got {value!r}")
     if vector.ndim == 0:
-        vector = np.full(size, float(vector))
+        return float(vector)
     if vector.shape != (size,):
         raise ValueError(f"{name} must be a scalar or have {size} entries; got shape {vector.shape}")
-    if np.any(np.isnan(vector)):
-        raise ValueError(f"{name} must not contain NaN; got {value!r}")
     return vector
 
 
 def _check_order(low_name: str, low: FloatArray, high: FloatArray) -> None:
     if np.any(low > high):
         raise ValueError(f"{low_name} must be <= its upper bound at every step; got {low} > {high}")
+
+
+def _require_bounded_growth(plant: LinearModel, n2: int) -> None:
+    """Refuse a plant whose free response grows by more than :data:`MAX_GROWTH` over N2 samples.
+
+    The growth is ρ(A_d)^N2, ρ the spectral radius: an unstable pole is
+    accepted as long as the horizon is short enough for it (unstable zeros,
+    such as the cart-table's ZMP output has, do not count).
+    """
+    radius = float(np.abs(np.linalg.eigvals(plant.a)).max(initial=0.0))
+    if radius > 1.0 and n2 * math.log10(radius) > math.log10(MAX_GROWTH):
+        longest = int(math.log10(MAX_GROWTH) / math.log10(radius))
+        raise ValueError(
+            f"plant: its largest pole |p| = {radius:.6g} grows by |p|^n2 = 10^{n2 * math.log10(radius):.0f} over "
+            f"n2 = {n2} samples, beyond {MAX_GROWTH:.0e} (the prediction would be ill-conditioned or overflow): "
+            f"n2 must be in [1, {longest}] for this plant, or stabilise it first"
+        )
 
 
 class Epsac:
@@ -191,9 +229,19 @@ class Epsac:
         u_min, u_max: input bounds (scalar or one per move), None for none.
         y_min, y_max: output bounds (scalar or one per row k = N1 … N2), None for
             none. They constrain the nominal prediction Ȳ + G·U (see ``y_model``).
+            In every bound (here and in :meth:`step`) −inf as a lower and +inf
+            as an upper entry mean "no bound" on that entry, as None does; NaN
+            and the opposite infinity are refused.
         input_disturbance_hz: cut-off (Hz) of the input-disturbance estimate d̂
             made from the realigned states (see the module docstring); None for
             none. It needs ``state=`` at every step.
+
+    Raises:
+        ValueError: naming the parameter and its accepted range, for a value
+            out of range or of the wrong type (a string, None for a number, a
+            list of the wrong shape); for n2 above :data:`MAX_HORIZON`; for a
+            plant whose free response grows by more than :data:`MAX_GROWTH`
+            over the horizon or whose prediction overflows.
     """
 
     def __init__(
@@ -214,20 +262,27 @@ class Epsac:
         y_max: ArrayLike | None = None,
         input_disturbance_hz: float | None = None,
     ) -> None:
-        require_int_range("n1", n1, 0)
-        require_int_range("n2", n2, max(n1, 1))
+        if not isinstance(plant, LinearModel):
+            raise ValueError(f"plant must be a LinearModel; got {plant!r}")
+        if disturbance is not None and not isinstance(disturbance, DisturbanceModel):
+            raise ValueError(f"disturbance must be None or a DisturbanceModel; got {disturbance!r}")
+        require_int_range("n1", n1, 0, MAX_HORIZON)
+        require_int_range("n2", n2, max(n1, 1), MAX_HORIZON)
         require_int_range("nu", nu, 1, n2 - n1 + 1)
-        if not (0.0 <= alpha < 1.0):
+        if not (0.0 <= require_real("alpha", alpha) < 1.0):
             raise ValueError(f"alpha must be in [0, 1); got {alpha!r}")
-        if not (math.isfinite(weight) and weight >= 0.0):
+        if not (math.isfinite(require_real("weight", weight)) and weight >= 0.0):
             raise ValueError(f"weight must be finite and >= 0; got {weight!r}")
-        strength = float(robust)
+        strength = float(robust) if isinstance(robust, bool) else require_real("robust", robust)
         if not (0.0 <= strength <= 1.0):
             raise ValueError(f"robust must be a bool or a strength in [0, 1]; got {robust!r}")
         if robust_via not in ("svd", "penalty"):
             raise ValueError(f"robust_via must be 'svd' or 'penalty'; got {robust_via!r}")
-        if input_disturbance_hz is not None and not (math.isfinite(input_disturbance_hz) and input_disturbance_hz > 0):
+        if input_disturbance_hz is not None and not (
+            math.isfinite(require_real("input_disturbance_hz", input_disturbance_hz)) and input_disturbance_hz > 0
+        ):
             raise ValueError(f"input_disturbance_hz must be None or a finite frequency > 0 Hz; got {input_disturbance_hz!r}")
+        _require_bounded_growth(plant, n2)
         self.plant = plant
         self.n1, self.n2, self.nu = n1, n2, nu
         self.input_disturbance_hz = input_disturbance_hz
@@ -238,11 +293,15 @@ class Epsac:
         self.alpha = float(alpha)
         self.robust, self.robust_via = strength, robust_via
         self.weight = float(weight)
-        if robust_via == "penalty":
-            self.weight = matched_weight(plant, n1, n2, nu, robust=strength, weight=self.weight, alpha=self.alpha,
-                                         error=match_error)
-            strength = 0.0
         self.predictor = Predictor.build(plant, self.disturbance, n1, n2, nu)
+        if not all(np.isfinite(m).all() for m in (self.predictor.g, self.predictor.state_rows, self.predictor.held_input)):
+            raise ValueError(f"plant: its prediction over k = {n1}..{n2} overflows (inf/NaN entries in G): "
+                             f"rescale the plant (a, b, c, d) or lower n2")
+        if robust_via == "penalty":
+            error = None if match_error is None else as_float_array("match_error", match_error)
+            self.weight = matched_weight(plant, n1, n2, nu, robust=strength, weight=self.weight, alpha=self.alpha,
+                                         error=error)
+            strength = 0.0
         self.robust_g: RobustG = robustify(self.predictor.g, strength)
         rows = self.predictor.steps.size
         self._rows = rows
@@ -311,8 +370,8 @@ class Epsac:
 
     def reset(self, u: float = 0.0, state: ArrayLike | None = None) -> None:
         """Restart from rest: last input u, model state (default zero), no mismatch history."""
-        require_finite("u", u)
-        x = np.zeros(self.plant.order) if state is None else np.asarray(state, dtype=float).reshape(self.plant.order)
+        require_finite("u", require_real("u", u))
+        x = np.zeros(self.plant.order) if state is None else as_shape("state", state, (self.plant.order,))
         require_finite("state", x)
         self._u = float(u)
         self._x = x.copy()
@@ -383,17 +442,19 @@ class Epsac:
             u_min, u_max, y_min, y_max: bounds for this sample only (default: the constructor's).
 
         Raises:
-            ValueError: a NaN or infinite measurement, set point or state, or
-                inconsistent bounds. The controller's state is left unchanged.
+            ValueError: naming the argument: a NaN, infinite or non-numeric
+                measurement, set point or state, a state of the wrong size, or
+                bounds that are NaN, of the wrong infinity or inconsistent (see
+                the constructor's ``u_min``). The controller's state is left unchanged.
         """
-        if not math.isfinite(y_measured):
+        if not math.isfinite(require_real("y_measured", y_measured)):
             raise ValueError(f"y_measured must be finite; got {y_measured!r}")
-        if isinstance(setpoint, (float, int)):
+        if isinstance(setpoint, (float, int)) and not isinstance(setpoint, bool):
             if not math.isfinite(setpoint):
                 raise ValueError(f"setpoint must be finite; got {setpoint!r}")
             w_now, trajectory = float(setpoint), None
         else:
-            trajectory = np.asarray(setpoint, dtype=float)
+            trajectory = as_float_array("setpoint", setpoint)
             require_finite("setpoint", trajectory)
             if trajectory.ndim == 0:
                 w_now, trajectory = float(trajectory), None
@@ -406,7 +467,7 @@ class Epsac:
         if state is None:
             x = self._x
         else:
-            x = np.asarray(state, dtype=float).reshape(self.plant.order)
+            x = as_shape("state", state, (self.plant.order,))
             require_finite("state", x)
         d_hat = self._d_hat
         if self._d_gain > 0.0 and state is not None:

@@ -21,7 +21,7 @@ from typing import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from poise.epsac.validation import require_finite, require_monic, require_positive
+from poise.epsac.validation import as_float_array, as_shape, require_finite, require_monic, require_positive
 
 FloatArray = NDArray[np.float64]
 
@@ -73,6 +73,11 @@ class LinearModel:
 
     def __post_init__(self) -> None:
         require_positive("ts", self.ts)
+        for name in ("a", "b", "c"):
+            object.__setattr__(self, name, as_float_array(name, getattr(self, name)))
+        object.__setattr__(self, "d", float(as_shape("d", self.d, ())))
+        if self.a.ndim != 2:
+            raise ValueError(f"a must be a square matrix (n, n); got shape {self.a.shape}")
         n = self.a.shape[0]
         if self.a.shape != (n, n) or self.b.shape != (n,) or self.c.shape != (n,):
             raise ValueError(
@@ -103,11 +108,12 @@ class LinearModel:
             ts: sample time in seconds, > 0.
         """
         require_positive("ts", ts)
-        a = np.atleast_2d(np.asarray(a, dtype=float))
+        a = np.atleast_2d(as_float_array("a", a))
         n = a.shape[0]
-        b = np.asarray(b, dtype=float).reshape(n)
-        c = np.asarray(c, dtype=float).reshape(n)
-        d_scalar = float(np.asarray(d, dtype=float).reshape(()))
+        a = as_shape("a", a, (n, n))
+        b = as_shape("b", b, (n,))
+        c = as_shape("c", c, (n,))
+        d_scalar = float(as_shape("d", d, ()))
         augmented = np.zeros((n + 1, n + 1))
         augmented[:n, :n] = a
         augmented[:n, n] = b
@@ -125,8 +131,9 @@ class LinearModel:
             den: 1, a_1, a_2, …; den[0] must be 1 (monic).
             ts: sample time in seconds, > 0.
         """
+        require_positive("ts", ts)
         den_arr = require_monic("den", den)
-        num_arr = np.asarray(num, dtype=float)
+        num_arr = as_float_array("num", num)
         if num_arr.ndim != 1 or num_arr.size == 0:
             raise ValueError("num must be a non-empty sequence of coefficients of q^-1")
         require_finite("num", num_arr)
