@@ -52,3 +52,13 @@ def test_no_harm_lines_count_each_controllers_harms() -> None:
                 "bound_n": {"pelvis, half-sine 0.1 s": {"90": 400.0}}}
     (line,) = readme_lines([document])
     assert "zmp 0, attitude 1 times" in line and "90° 300 N (75% of the bound)" in line
+
+
+def test_readme_states_what_the_committed_studies_measured() -> None:
+    from poise.experiments.summary import STUDIES_BEGIN, STUDIES_END, generated_block, study_lines
+
+    documents = [json.loads((ROOT / "docs" / "studies" / f"{name}.json").read_text())
+                 for name in ("robustness", "sensing", "robust-vs-penalty")]
+    readme = (ROOT / "README.md").read_text()
+    start, end = readme.index(STUDIES_BEGIN), readme.index(STUDIES_END) + len(STUDIES_END)
+    assert readme[start:end] == generated_block(STUDIES_BEGIN, STUDIES_END, study_lines(*documents))

@@ -99,3 +99,35 @@ def _capacity_lines(document: Mapping) -> list[str]:
 def summary_markdown(document: Mapping) -> str:
     """The README's generated block, markers included."""
     return generated_block(BEGIN, END, summary_lines(document))
+
+
+STUDIES_BEGIN = "<!-- studies:begin (generated from docs/studies/*.json by poise.experiments.summary.study_lines) -->"
+STUDIES_END = "<!-- studies:end -->"
+
+
+def _outcome_sentence(title: str, total: int, open_loop: int, rows: Sequence[tuple[str, int, int, int]]) -> str:
+    """"{title}: the open loop stood in k of N runs; name: s (r rescues, h harms); …"."""
+    listed = "; ".join(f"{name}: {stood} ({rescues} rescues, {harms} harms)" for name, stood, rescues, harms in rows)
+    return (f"{title}: the open loop stood in {open_loop} of {total} runs; each controller's runs stood, with "
+            f"rescues (it stood where the open loop fell) and harms (it fell where the open loop stood): {listed}.")
+
+
+def study_lines(robustness: Mapping, sensing: Mapping, penalty: Mapping) -> list[str]:
+    """The robustness, sensing and robust-vs-penalty studies' survival against the open loop, a sentence each."""
+    lines = []
+    for title, document in (("Mass, CoM-height and friction mismatch (`poise sweep robustness`)", robustness),
+                            ("Sensor noise and delay (`poise sweep sensing`)", sensing)):
+        rows = [(name, s["all"]["survived"], s["all"]["rescues"], s["all"]["harms"])
+                for name, s in sorted(document["summary"].items())]
+        first = next(iter(document["summary"].values()))["all"]
+        lines.append(_outcome_sentence(title, first["cases"], first["open_loop_survived"], rows))
+    counts = penalty["counts"]
+    rows = [(name, c["stood"], c["rescues"], c["harms"]) for name, c in counts.items() if name != "open-loop"]
+    lines.append(_outcome_sentence("The SVD extension against the λ-matched move penalty (`poise sweep "
+                                   "robust-vs-penalty`)", counts["open-loop"]["runs"], counts["open-loop"]["stood"],
+                                   rows))
+    disagreements = penalty["robust_matched_disagreements"]
+    lines.append(f"Robust and λ-matched EPSAC disagreed in {len(disagreements)} of the paired cases: " + "; ".join(
+        f"{d['controller']} at {d['condition']}, {d['peak_n']:g} N ({'robust stood' if not d['robust_fell'] else 'robust fell'}, "
+        f"{'matched stood' if not d['matched_fell'] else 'matched fell'})" for d in disagreements) + ".")
+    return lines
