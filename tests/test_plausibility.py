@@ -17,10 +17,12 @@ SPIKES = {
 }
 
 
-@pytest.mark.parametrize("controller", ["open-loop", "zmp", "integrated", "dcm", "lqr"])
+@pytest.mark.parametrize(("controller", "actuation"), [(c, "series-elastic") for c in
+                                                        ("open-loop", "zmp", "integrated", "dcm", "lqr")]
+                         + [("integrated", "stiff"), ("attitude", "stiff")])
 @pytest.mark.parametrize("spike", sorted(SPIKES))
-def test_spikes_are_faults_and_never_reach_a_joint(controller: str, spike: str) -> None:
-    outcome = run(controller, duration_s=1.0, sensor_fault=SPIKES[spike])
+def test_spikes_are_faults_and_never_reach_a_joint(controller: str, actuation: str, spike: str) -> None:
+    outcome = run(controller, duration_s=1.0, sensor_fault=SPIKES[spike], actuation=actuation)
     result, log = outcome.result, outcome.result.log
     assert not result.fell
     assert result.fault_samples == int(log["sensor_fault"].sum()) == 10  # every spiked sample, no other
