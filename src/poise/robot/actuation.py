@@ -42,8 +42,6 @@ from poise.robot.model import RobotModel
 
 FloatArray = NDArray[np.float64]
 
-ACTUATIONS = ("series-elastic", "stiff")
-
 #: Impedance of the joint constraints: 1e-4 of the unconstrained acceleration leaks through.
 STIFF_IMPEDANCE = 0.9999
 #: The constraint time constant in physics steps: MuJoCo's floor for a stable constraint.
@@ -103,8 +101,7 @@ class StiffJoints:
         # target leads by 2τ. Measured on COMAN: a trunk reference realigned to the measured angle every
         # period (the paper's rule) stays put standing with a lead of 0 to 2τ and runs away with 2τ + Δt.
         self.lead_s = 2.0 * float(model.eq_solref[self.equalities[0], 0])
-        self.limits_nm = np.where(model.actuator_forcelimited.astype(bool),
-                                  np.abs(model.actuator_forcerange).max(axis=1), np.inf)
+        self.limits_nm = robot.joint_torque_limits_nm
         self._slot = np.full(model.neq, -1)
         self._slot[self.equalities] = np.arange(self.equalities.size)
         self._state = np.zeros(mujoco.mj_stateSize(model, self._STATE))

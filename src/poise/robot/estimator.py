@@ -199,17 +199,17 @@ class Estimator:
         v[d0 + 3 : d0 + 6] = readings.imu_gyro_rad_s  # IMU axes = pelvis axes (site quat folded in above)
         v[robot.joint_dof] = readings.joint_velocities_rad_s
         base_velocity = np.zeros(3)
-        sole_rates = []
-        for w, foot in zip(weights, robot.feet):
+        tilt, tilt_rate = np.zeros(2), np.zeros(2)
+        for w, foot, at_reset in zip(weights, robot.feet, self._anchor_rotations):
+            if w == 0.0:
+                continue
             mujoco.mj_jacSite(model, data, self._jac_p, self._jac_r, foot.sole_site)
             base_velocity -= w * (self._jac_p @ v)  # J_lin has I on the base's linear dofs
-            sole_rates.append(self._jac_r @ v)  # the base's linear velocity does not turn a sole
-        v[d0 : d0 + 3] = base_velocity
-        tilt, tilt_rate = np.zeros(2), np.zeros(2)
-        for w, foot, sole_omega, at_reset in zip(weights, robot.feet, sole_rates, self._anchor_rotations):
             turn = data.site_xmat[foot.sole_site].reshape(3, 3) @ at_reset.T  # the sole's turn since reset
             tilt += w * np.array(torso_angles(turn))
-            tilt_rate += w * np.array(_tilt_rates(turn[:, 2], sole_omega))
+            # the base's linear velocity (still zero in v here) does not turn a sole
+            tilt_rate += w * np.array(_tilt_rates(turn[:, 2], self._jac_r @ v))
+        v[d0 : d0 + 3] = base_velocity
         mujoco.mj_jacSubtreeCom(model, data, self._jac_com, robot.pelvis)
         com_velocity = self._jac_com @ v
         mujoco.mj_jacBody(model, data, None, self._jac_r, robot.torso)

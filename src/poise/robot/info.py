@@ -88,6 +88,5 @@ def robot_info(robot: RobotModel, ts: float) -> RobotInfo:
         ft_height_m=foot.ft_height_m,
         com_per_pelvis=com_per_pelvis(robot),
         ts=ts,
-        joint_torque_limits_nm=np.where(model.actuator_forcelimited.astype(bool),
-                                        np.abs(model.actuator_forcerange).max(axis=1), np.inf),
+        joint_torque_limits_nm=robot.joint_torque_limits_nm,
     )

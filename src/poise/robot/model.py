@@ -80,6 +80,13 @@ class RobotModel:
         """The robot's total mass (the pelvis subtree), kg."""
         return float(self.model.body_subtreemass[self.pelvis])
 
+    @property
+    def joint_torque_limits_nm(self) -> FloatArray:
+        """Each actuator's motor torque limit (N·m), actuator order; inf where the model sets none."""
+        model = self.model
+        return np.where(model.actuator_forcelimited.astype(bool), np.abs(model.actuator_forcerange).max(axis=1),
+                        np.inf)
+
     def _sensor_adr(self, name: str) -> int:
         return int(self.model.sensor_adr[_id(self.model, mujoco.mjtObj.mjOBJ_SENSOR, name)])
 
