@@ -17,14 +17,14 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from poise import __version__
-from poise.errors import MESSAGE_CHARS, clip
+from poise.errors import MESSAGE_CHARS, PoiseError, clip
 
 EXIT_USAGE = 2
 #: Exit status when the reader of stdout went away (``poise describe | head``): 128 + SIGPIPE, as a shell reports it.
 EXIT_BROKEN_PIPE = 141
 
 
-class UsageError(Exception):
+class UsageError(PoiseError):
     """Bad input from the user: reported as one line, exit status 2."""
 
 
@@ -438,18 +438,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if problem is not None:
         sys.stderr.write(f"poise: error: {problem}\n")
         return EXIT_USAGE
-    from poise.control.registry import UnknownController
-    from poise.errors import ConfigError
-    from poise.robot.registry import UnknownRobot
-    from poise.robot.spec import SpecError
-    from poise.sim.disturbances import UnknownPushPoint
-
     try:
         args = build_parser().parse_args(argv)
         status = int(args.handler(args))
         sys.stdout.flush()  # a closed pipe is reported here, not at exit
         return status
-    except (UsageError, ConfigError, UnknownController, UnknownRobot, UnknownPushPoint, SpecError) as error:
+    except PoiseError as error:
         sys.stderr.write(f"poise: error: {clip(str(error), MESSAGE_CHARS)}\n")
         return EXIT_USAGE
     except KeyboardInterrupt:

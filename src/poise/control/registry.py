@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from poise.errors import UnknownNameError
 from poise.control.attitude import AttitudeController
 from poise.control.base import Stabilizer
 from poise.control.compliant import CompliantStabilizer
@@ -17,11 +18,11 @@ CONTROLLERS: dict[str, type[Stabilizer]] = {cls.name: cls for cls in (
 )}
 
 
-class UnknownController(ValueError):
+class UnknownController(UnknownNameError):
     """A controller name that is not registered; the message lists the valid ones."""
 
     def __init__(self, name: str) -> None:
-        super().__init__(f"controller: unknown controller '{name}'; available: {', '.join(CONTROLLERS)}")
+        super().__init__("controller", "controller", name, CONTROLLERS)
 
 
 #: The scenario's ``robust_mode`` values: how every EPSAC loop of a controller treats its robustness.

@@ -96,7 +96,7 @@ def peak_for_impulse(impulse_ns: float, duration_s: float) -> float:
 
 
 def first_failure_threshold(survives: Callable[[float], bool], step: float, high: float, tolerance: float) -> float:
-    """The largest x below the first push that topples the robot, scanning up from 0, to ``tolerance``.
+    r"""The largest x below the first push that topples the robot, scanning up from 0, to ``tolerance``.
 
     Survival need not be monotonic in the push: measured, the integrated
     controller fell at 12.5 and 13.5 N·s forward at the neck and stood at

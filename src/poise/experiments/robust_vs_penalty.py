@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from poise.control.registry import ROBUST_MODES
+from poise.errors import ConfigError
 from poise.io import write_study
 
 OPEN_LOOP = "open-loop"
@@ -45,7 +46,7 @@ _VARIANT_COLUMNS = ("controller", "robust_mode", "robust_strength")
 _NOISE_PREFIX = "sensors_"
 
 
-class RobustStudyError(ValueError):
+class RobustStudyError(ConfigError):
     """The rows cannot be read as a robust-vs-penalty study (one line)."""
 
 

@@ -29,6 +29,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from poise.errors import ConfigError
 from poise.io import write_study
 
 OPEN_LOOP = "open-loop"
@@ -38,7 +39,7 @@ NOT_SHARED = ("controller", "robust_strength")
 PUSH_COLUMNS = ("push_body", "push_shape", "push_duration_s", "push_direction_deg", "push_peak_n")
 
 
-class OpenLoopComparisonError(ValueError):
+class OpenLoopComparisonError(ConfigError):
     """The rows cannot be set against the open loop (one line)."""
 
 

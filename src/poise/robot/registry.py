@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from poise.errors import UnknownNameError
 from poise.robot.coman import COMAN
 from poise.robot.g1 import G1
 from poise.robot.spec import RobotSpec
@@ -9,11 +10,11 @@ from poise.robot.spec import RobotSpec
 ROBOTS: dict[str, RobotSpec] = {COMAN.name: COMAN, G1.name: G1}
 
 
-class UnknownRobot(ValueError):
+class UnknownRobot(UnknownNameError):
     """A robot name that is not registered; the message lists the valid ones."""
 
     def __init__(self, name: str) -> None:
-        super().__init__(f"robot: unknown robot '{name}'; available: {', '.join(sorted(ROBOTS))}")
+        super().__init__("robot", "robot", name, sorted(ROBOTS))
 
 
 def robot_spec(name: str) -> RobotSpec:

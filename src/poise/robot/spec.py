@@ -14,9 +14,9 @@ from pathlib import Path
 
 import mujoco
 
+from poise.errors import SpecError
 
-class SpecError(ValueError):
-    """A robot spec that does not match its model; the message lists every problem."""
+
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from poise.config import BallConfig, PushConfig
-from poise.errors import quote
+from poise.errors import UnknownNameError
 from poise.geometry import cross3
 from poise.robot.spec import RobotSpec
 
@@ -27,8 +27,8 @@ BALL_BODY = "poise_ball"
 BALL_LEAD_S = 0.1
 
 
-class UnknownPushPoint(ValueError):
-    """A push or ball target that the robot does not have."""
+class UnknownPushPoint(UnknownNameError):
+    """A push or ball target that the robot does not have; the message lists the robot's points and bodies."""
 
 
 def horizontal_direction(direction_deg: float) -> FloatArray:
@@ -63,7 +63,7 @@ def resolve_point(model: mujoco.MjModel, spec: RobotSpec, name: str | None, fiel
     if body <= 0 or name == BALL_BODY:
         bodies = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in range(1, model.nbody)]
         choices = sorted(spec.push_points) + [b for b in bodies if b != BALL_BODY and b not in spec.push_points]
-        raise UnknownPushPoint(f"{field}: unknown body {quote(name)}; one of: {', '.join(choices)}")
+        raise UnknownPushPoint(field, "body", name, choices)
     return PointOnBody(body, model.body_ipos[body].copy())
 
 
