@@ -12,7 +12,7 @@ Sections (each prints a Markdown table to stdout; progress goes to stderr):
 2. *Closed loop*: every registered controller, the paper push at the pelvis
    (180 N half-sine, 0.1 s, at 1.5 s), 5 s. Per round and controller two runs:
    a plain ``run_scenario`` (real-time factor, the log's estimator_us,
-   controller_us, ik_us) and an instrumented ``Simulation.run`` in which the
+   controller_us, ik_us) and an instrumented ``poise.run`` in which the
    simulator module's ``mujoco`` is a proxy that times ``mj_step1``,
    ``mj_step2`` and ``mj_step`` (the physics of each control period) and
    ``Epsac.step`` is wrapped (the EPSAC loops' own time per tick). Rounds are
@@ -67,7 +67,8 @@ from poise.config import build_scenario
 from poise.control.registry import CONTROLLERS
 from poise.epsac import Epsac
 from poise.experiments.run import run_scenario
-from poise.robot.ik import BodyReference, LegIK, rotation_error
+from poise.robot.ik import LegIK
+from poise.types import BodyReference, rotation_error
 from poise.robot.model import RobotModel
 from poise.robot.registry import robot_spec
 from poise.robot.servo import ServoCommand
@@ -333,9 +334,8 @@ def closed_loop(rounds: int, machine: Machine) -> tuple[dict[str, LoopStats], tu
             if r == 0:
                 st.reference_log = {k: L[k].copy() for k in ("pelvis_ref_m", "torso_pitch_ref_rad", "torso_roll_ref_rad")}
             gc.collect()
-            sim = simulator_module.Simulation(scenario(name))
             with Instrument() as inst:
-                res2 = sim.run()
+                res2 = run_scenario(scenario(name)).result
             n = len(res2.log["time_s"])
             st.rtf_instrumented.append(res2.simulated_s / res2.wall_time_s)
             st.physics_us.append(np.array(inst.physics[:n]) / 1e3)
@@ -441,25 +441,24 @@ def ik_benchmark(ref_log: dict, quick: bool) -> dict:
     mink_full = MinkRoute(robot, MINK_MAX_ITER)
     mink_one = MinkRoute(robot, 1)
     mink_default = MinkRoute(robot, MINK_MAX_ITER, limits_once=False)
-    times = {k: [] for k in ("legik", "motion", "servo", "mink", "mink1", "mink_default")}
+    times = {k: [] for k in ("legik", "servo", "mink", "mink1", "mink_default")}
     leg_iterations, leg_pos, leg_ori, leg_reach = [], [], [], []
     q_diff = []
     pelvis_rot = [leg.pelvis_rotation(r) for r in references]  # the same pelvis target for mink
+
+    last_solution = [None]  # LegIK's latest answer, for the equivalence check
 
     def legik_block(ks: range, record: bool) -> None:
         for k in ks:
             ref = references[k]
             t0 = clock()
-            sol = leg.solve(ref)
+            sol = last_solution[0] = leg.solve(ref)
             t1 = clock()
-            qvel, qacc = leg.motion(ref)
+            servo.targets(sol.qpos, sol.qvel, sol.qacc)
             t2 = clock()
-            servo.targets(leg.configuration, qvel, qacc)
-            t3 = clock()
             if record:
                 times["legik"].append(t1 - t0)
-                times["motion"].append(t2 - t1)
-                times["servo"].append(t3 - t2)
+                times["servo"].append(t2 - t1)
                 leg_iterations.append(sol.iterations - 1 if sol.reachable else sol.iterations)  # Newton steps
                 leg_pos.append(sol.position_error_m)
                 leg_ori.append(sol.orientation_error_rad)
@@ -492,7 +491,7 @@ def ik_benchmark(ref_log: dict, quick: bool) -> dict:
                 mink_block(mink_one, "mink1", ks, record)
                 mink_block(mink_default, "mink_default", ks, record)
                 if not record:
-                    q_diff.append(float(np.abs(leg.configuration[np.concatenate([f.leg_qpos for f in robot.feet])]
+                    q_diff.append(float(np.abs(last_solution[0].qpos[np.concatenate([f.leg_qpos for f in robot.feet])]
                                                - mink_full.leg_q()).max()))
         finally:
             gc.enable()
@@ -596,7 +595,6 @@ def profile_integrated(top: int = 8) -> dict:
 
 def med_p99(x: np.ndarray) -> str:
     return f"{np.median(x):,.1f} ({np.percentile(x, 99):,.1f})"
-
 
 
 def yes(ok: bool) -> str:
@@ -727,10 +725,9 @@ def main(argv: list[str] | None = None) -> int:
     print("\nWhat the loop's `ik_us` holds (same run, LegIK route):\n")
     print("| part | median (p99) µs |")
     print("|---|---:|")
-    print(f"| `LegIK.solve` | {med_p99(us['legik'])} |")
-    print(f"| `LegIK.motion` (qvel, qacc) | {med_p99(us['motion'])} |")
+    print(f"| `LegIK.solve` (configuration, then qvel and qacc) | {med_p99(us['legik'])} |")
     print(f"| `ServoCommand.targets` (RNE + wrench distribution) | {med_p99(us['servo'])} |")
-    print(f"| sum | {med_p99(us['legik'] + us['motion'] + us['servo'])} |")
+    print(f"| sum | {med_p99(us['legik'] + us['servo'])} |")
 
     # ---- 4
     print("\n### Memory\n")

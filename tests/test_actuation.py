@@ -16,8 +16,8 @@ import pytest
 
 from poise.config import Scenario
 from poise.control.base import Stabilizer
-from poise.robot.ik import BodyReference
-from poise.sim.simulator import Simulation
+from poise.types import BodyReference
+import poise
 from sim_helpers import PAPER_PUSH, run
 
 G = 9.81
@@ -64,7 +64,7 @@ class PelvisShift(Stabilizer):
 
 def test_a_commanded_cart_motion_makes_the_zmp_the_floor_and_the_sensors_agree_on() -> None:
     scenario = Scenario(robot="coman", controller="open-loop", duration_s=1.3, actuation="stiff")
-    log = Simulation(scenario, PelvisShift()).run().log
+    log = poise.run(scenario, PelvisShift()).log
     moving = (log["time_s"] > 0.55) & (log["time_s"] < 1.0)
     true, estimated = log["zmp_true_m"][moving, 0], log["zmp_est_m"][moving, 0]
     assert np.isfinite(true).all()

@@ -10,13 +10,13 @@ import numpy as np
 import pytest
 
 from poise.config import build_scenario
-from poise.control.base import GRAVITY_M_S2, RobotInfo
+from poise.physics import GRAVITY_M_S2
+from poise.types import RobotInfo, RobotState
 from poise.control.compliant import CompliantParams, CompliantStabilizer
-from poise.robot.estimator import RobotState
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
 from poise.robot.registry import robot_spec
-from poise.sim.simulator import Simulation
+from poise.loop import run
 
 TS = 0.005
 #: A support polygon far wider than any ZMP here, so the clipping to the soles stays out of the way (m).
@@ -175,7 +175,7 @@ def test_stays_up_under_the_paper_push_at_the_pelvis() -> None:
     """
     scenario = build_scenario({"duration_s": 5.0, "push": {"peak_n": 180.0, "duration_s": 0.1, "at_s": 1.5,
                                                            "body": "pelvis"}}, "test")
-    result = Simulation(scenario, controller=CompliantStabilizer()).run()
+    result = run(scenario, controller=CompliantStabilizer()).result
     assert not result.fell
     log = result.log
     shift = log["pelvis_ref_m"][:, 0] - log["pelvis_ref_m"][0, 0]

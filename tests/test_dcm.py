@@ -11,15 +11,15 @@ import numpy as np
 import pytest
 
 from poise.config import build_scenario
-from poise.control.base import GRAVITY_M_S2, RobotInfo
+from poise.physics import GRAVITY_M_S2
+from poise.types import RobotInfo, RobotState
 from poise.control.dcm import DcmParams, DcmStabilizer
 from poise.experiments.metrics import compute_metrics
 from poise.models import next_reference
-from poise.robot.estimator import RobotState
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
 from poise.robot.registry import robot_spec
-from poise.sim.simulator import Simulation
+from poise.loop import run
 
 TS = 0.005
 
@@ -116,7 +116,7 @@ def test_stays_up_under_the_paper_push_at_the_pelvis() -> None:
     """
     scenario = build_scenario({"duration_s": 5.0, "push": {"peak_n": 180.0, "duration_s": 0.1, "at_s": 1.5,
                                                            "body": "pelvis"}}, "test")
-    result = Simulation(scenario, controller=DcmStabilizer()).run()
+    result = run(scenario, controller=DcmStabilizer()).result
     assert not result.fell
     metrics = compute_metrics(result.log, direction_deg=0, onset_s=1.5, fell=result.fell,
                               infeasible_samples=result.infeasible_samples, wall_time_s=result.wall_time_s,

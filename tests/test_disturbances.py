@@ -52,8 +52,8 @@ def test_profile_follows_its_points() -> None:
 
 @pytest.mark.parametrize("profile", [None, [(0.0, 0.5)], [(0.1, 0.0), (0.05, 1.0)], [(0.0, 0.0), (0.1, 2.0)]])
 def test_bad_profiles_are_refused(profile) -> None:  # type: ignore[no-untyped-def]
-    """Too few points, decreasing times or fractions above 1 are validation errors."""
-    from pydantic import ValidationError
+    """Too few points, decreasing times or fractions above 1 are one-line errors naming the field."""
+    from poise.errors import ConfigError
 
-    with pytest.raises(ValidationError, match="profile"):
+    with pytest.raises(ConfigError, match="^PushConfig: profile"):
         PushConfig(peak_n=100.0, duration_s=0.3, shape="profile", profile=profile)

@@ -14,6 +14,7 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 @pytest.mark.parametrize(("script", "expected"), [
     ("epsac_cart_table.py", "after 2 s: CoM"),
     ("push_recovery.py", "integrated: stayed up"),
+    ("custom_stabilizer.py", "capture-point: stayed up"),
 ])
 def test_example_runs(script: str, expected: str) -> None:
     """Each example exits 0 and prints what it promises."""

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from poise.robot.coman import COMAN
-from poise.robot.estimator import torso_angles
-from poise.robot.ik import BodyReference, LegIK, rotation_from_pitch_roll
+from poise.robot.ik import LegIK
 from poise.robot.model import RobotModel
+from poise.rotations import rotation_from_pitch_roll, torso_angles
+from poise.types import BodyReference
 
 
 @pytest.fixture(scope="module")

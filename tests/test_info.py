@@ -8,7 +8,8 @@ import mujoco
 import numpy as np
 
 from poise.robot.coman import COMAN
-from poise.robot.ik import BodyReference, LegIK
+from poise.robot.ik import LegIK
+from poise.types import BodyReference
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
 
@@ -23,10 +24,10 @@ def com_after(robot: RobotModel, pelvis_offset: np.ndarray) -> np.ndarray:
     """The whole-body CoM with the pelvis moved by ``pelvis_offset`` (feet and torso held), by IK and kinematics."""
     info = robot_info(robot, 0.005)
     ik = LegIK(robot)
-    ik.solve(BodyReference(info.standing_pelvis_m + pelvis_offset, info.standing_torso_pitch_rad,
-                           info.standing_torso_roll_rad))
+    solution = ik.solve(BodyReference(info.standing_pelvis_m + pelvis_offset, info.standing_torso_pitch_rad,
+                                      info.standing_torso_roll_rad))
     data = mujoco.MjData(robot.model)
-    data.qpos[:] = ik.configuration
+    data.qpos[:] = solution.qpos
     mujoco.mj_kinematics(robot.model, data)
     mujoco.mj_comPos(robot.model, data)
     return data.subtree_com[robot.pelvis].copy()

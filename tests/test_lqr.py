@@ -11,15 +11,15 @@ import pytest
 from scipy.linalg import solve_discrete_are
 
 from poise.config import build_scenario
-from poise.control.base import GRAVITY_M_S2, RobotInfo
+from poise.physics import GRAVITY_M_S2
+from poise.types import RobotInfo, RobotState
 from poise.control.lqr import LqrParams, LqrStabilizer, RiccatiNotConverged, discrete_lqr
 from poise.experiments.metrics import compute_metrics
 from poise.models import next_reference
-from poise.robot.estimator import RobotState
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
 from poise.robot.registry import robot_spec
-from poise.sim.simulator import Simulation
+from poise.loop import run
 
 TS = 0.005
 
@@ -120,8 +120,8 @@ def test_stays_up_under_a_neck_push_that_topples_the_standing_posture() -> None:
     """170 N half sine for 0.1 s at the neck (10.8 N·s; the standing posture survives 10.3): COMAN stays up, its
     CoM returns to within 5 mm and the measured ZMP stays (nearly) inside the polygon."""
     scenario = build_scenario({"duration_s": 5.0, "push": {"peak_n": 170.0, "duration_s": 0.1, "at_s": 1.5}}, "test")
-    assert Simulation(scenario).run().fell  # the open loop
-    result = Simulation(scenario, controller=LqrStabilizer()).run()
+    assert run(scenario).result.fell  # the open loop
+    result = run(scenario, controller=LqrStabilizer()).result
     assert not result.fell
     metrics = compute_metrics(result.log, direction_deg=0, onset_s=1.5, fell=result.fell,
                               infeasible_samples=result.infeasible_samples, wall_time_s=result.wall_time_s,

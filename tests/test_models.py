@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from poise.models import cart_table_model, double_integrator_model, hip_compensation, next_reference
-from poise.robot.ik import rotation_from_pitch_roll
+from poise.rotations import rotation_from_pitch_roll
 
 
 def test_cart_table_is_p_equals_c_minus_zc_over_g_times_acceleration() -> None:

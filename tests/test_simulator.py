@@ -8,7 +8,7 @@ import pytest
 from sim_helpers import PAPER_PUSH, run
 
 from poise.config import build_scenario
-from poise.sim.simulator import Simulation
+import poise
 
 WEIGHT_N = 31.2 * 9.81
 
@@ -52,7 +52,7 @@ def test_sideways_push_moves_the_robot_left() -> None:
 def test_runs_are_deterministic() -> None:
     """The same scenario gives the same numbers, bit for bit."""
     scenario = build_scenario({"duration_s": 1.5, "push": {"peak_n": 60.0, "duration_s": 0.1, "at_s": 0.5}}, "t")
-    a, b = Simulation(scenario).run(), Simulation(scenario).run()
+    a, b = poise.run(scenario).result, poise.run(scenario).result
     for name in ("com_true_m", "zmp_est_m", "joint_targets_rad", "qpos"):
         np.testing.assert_array_equal(a.log[name], b.log[name])
 

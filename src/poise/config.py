@@ -46,7 +46,19 @@ Whole = Annotated[int, Strict(), _number_from_text(int)]
 MAX_SEED = 2**63 - 1
 
 
-class _Strict(BaseModel):
+class _OneLineConstruction(type(BaseModel)):  # pydantic's model metaclass
+    """Models built by calling the class (``Scenario(duration_s=-1)``) report a bad field as
+    :func:`one_line_error` does, a :class:`~poise.errors.ConfigError`. Validation from data
+    (``model_validate``, nested sections) does not pass through here and keeps pydantic's error."""
+
+    def __call__(cls, *args: object, **fields: object) -> BaseModel:
+        try:
+            return super().__call__(*args, **fields)
+        except ValidationError as error:
+            raise one_line_error(error, cls.__name__, cls) from None
+
+
+class _Strict(BaseModel, metaclass=_OneLineConstruction):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
@@ -200,6 +212,7 @@ class SensorNoiseConfig(_Strict):
 
 class Scenario(_Strict):
     """One run."""
+
 
     name: str = "run"
     description: str = ""

@@ -37,12 +37,11 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.control.base import RobotInfo, Stabilizer
+from poise.control.base import Stabilizer
+from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.plan import ReferencePlan
 from poise.epsac import DisturbanceModel, Epsac, QpStatus, RobustVia
 from poise.models import double_integrator_model
-from poise.robot.estimator import RobotState
-from poise.robot.ik import BodyReference
 
 FloatArray = NDArray[np.float64]
 
@@ -185,8 +184,11 @@ class AttitudeController(Stabilizer):
             limit = axis.params.max_angle_rad
             angle[k] = min(max(float(position[0]), target - limit), target + limit)
             rate[k], acceleration[k] = float(velocity[0]), a
-        self.infeasible_samples += any(axis.infeasible for axis in self.axes)
         return angle, rate, acceleration
+
+    def qp_infeasible(self) -> bool:
+        """Whether either axis's QP had no solution inside its bounds in the last step."""
+        return any(axis.infeasible for axis in self.axes)
 
     def _step(self, state: RobotState) -> BodyReference:
         angle, rate, acceleration = self.torso_motion(state)

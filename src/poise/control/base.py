@@ -1,17 +1,20 @@
 """The Stabilizer interface every balance controller implements.
 
-A stabilizer reads the estimated :class:`~poise.robot.estimator.RobotState`
-once per control period and returns a
-:class:`~poise.robot.ik.BodyReference` (pelvis position, torso pitch and
-roll) for the inverse kinematics. It knows nothing of MuJoCo: what it may
-know of the robot is in :class:`RobotInfo`.
+A stabilizer reads the estimated :class:`~poise.types.RobotState` once per
+control period and returns a :class:`~poise.types.BodyReference` (pelvis
+position, torso pitch and roll) for the inverse kinematics. It knows nothing
+of MuJoCo: what it may know of the robot is in :class:`~poise.types.RobotInfo`.
+
+A new stabilizer subclasses :class:`Stabilizer`, names itself, and
+implements ``_start`` and ``_step``; ``poise.register_controller`` makes it
+known to scenarios and the command line (``examples/custom_stabilizer.py``).
 """
 
 from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import replace
 from typing import ClassVar
 
 import numpy as np
@@ -19,52 +22,9 @@ from numpy.typing import NDArray
 
 from poise.control.plan import ReferencePlan
 from poise.epsac import RobustVia
-from poise.robot.estimator import RobotState
-from poise.robot.ik import BodyReference
+from poise.types import BodyReference, RobotInfo, RobotState
 
 FloatArray = NDArray[np.float64]
-GRAVITY_M_S2 = 9.81
-
-
-@dataclass(frozen=True, eq=False)
-class RobotInfo:
-    """What a controller knows of the robot (from the controller's model, at rest).
-
-    Attributes:
-        mass_kg: total mass m.
-        com_height_m: CoM height z_c in the standing posture.
-        upper_body_mass_kg: U_B of the three-mass model (pelvis, torso, arms, head).
-        leg_mass_kg: L_B, the mass of one leg without its foot, lumped at the hip.
-        upper_body_com_from_hip_m: r_com, CoM of U_B relative to the hip centre, (3,).
-        standing_pelvis_m: pelvis position in the standing posture, (3,).
-        standing_torso_pitch_rad, standing_torso_roll_rad: torso inclination standing.
-        support_polygon_m: (k, 2) double-support polygon standing.
-        sole_x_m, sole_y_m: one sole's extent about its sole site (m).
-        ft_height_m: F/T sensor height above the sole.
-        com_per_pelvis: (2,) how far the whole-body CoM moves, in x and y, per
-            metre the pelvis moves with the feet and the torso orientation held
-            (∂c/∂p_pelvis, dimensionless, < 1: the legs move less than the hips;
-            0.75 on COMAN). The paper places the CoM at the hip; its three-mass
-            model says (U_B + L_B)/m ≈ 0.71.
-        ts: control period (s).
-        joint_torque_limits_nm: each actuated joint's motor torque limit, actuator order (N·m).
-    """
-
-    mass_kg: float
-    com_height_m: float
-    upper_body_mass_kg: float
-    leg_mass_kg: float
-    upper_body_com_from_hip_m: FloatArray
-    standing_pelvis_m: FloatArray
-    standing_torso_pitch_rad: float
-    standing_torso_roll_rad: float
-    support_polygon_m: FloatArray
-    sole_x_m: tuple[float, float]
-    sole_y_m: tuple[float, float]
-    ft_height_m: float
-    com_per_pelvis: FloatArray
-    ts: float
-    joint_torque_limits_nm: FloatArray
 
 
 class Stabilizer(ABC):
@@ -73,8 +33,9 @@ class Stabilizer(ABC):
     Subclasses implement :meth:`_start` and :meth:`_step`. The base class
     keeps the last reference and, when a sample's readings are faulty
     (``state.fault``), holds it instead of computing a new one, so that a NaN
-    or a glitch never reaches the actuators; it counts such samples and the
-    subclass's infeasible QP samples.
+    or a glitch never reaches the actuators. A subclass with a QP says after
+    each step whether it was infeasible (:meth:`qp_infeasible`); the
+    reference carries that flag (``BodyReference.qp_infeasible``).
     """
 
     #: The name the command line knows the controller by.
@@ -82,8 +43,6 @@ class Stabilizer(ABC):
 
     def __init__(self) -> None:
         self.info: RobotInfo | None = None
-        self.infeasible_samples = 0
-        self.fault_samples = 0
         self._last: BodyReference | None = None
         self._box: FloatArray | None = None  # the ZMP box, computed once per run
         #: The CoM reference's plan (x, y); a subclass sets its time constant in ``_start``.
@@ -102,8 +61,6 @@ class Stabilizer(ABC):
     def reset(self, state: RobotState, info: RobotInfo) -> BodyReference:
         """Start from the current state; returns the first reference."""
         self.info = info
-        self.infeasible_samples = 0
-        self.fault_samples = 0
         self.com_plan = ReferencePlan(0.0, info.ts, math.inf)
         self._box = None
         self._start(state, info)
@@ -111,14 +68,17 @@ class Stabilizer(ABC):
         return self._last
 
     def step(self, state: RobotState) -> BodyReference:
-        """The reference for this control period."""
+        """The reference for this control period (the last one again if ``state.fault``)."""
         if self._last is None:
             raise RuntimeError(f"{type(self).__name__}.step called before reset")
         if state.fault is not None:
-            self.fault_samples += 1
             return self._last
         self._last = self._step(state)
-        return self._last
+        return replace(self._last, qp_infeasible=True) if self.qp_infeasible() else self._last
+
+    def qp_infeasible(self) -> bool:
+        """Whether the last step's QP had no solution inside its bounds (False for a stabilizer without one)."""
+        return False
 
     @abstractmethod
     def _start(self, state: RobotState, info: RobotInfo) -> None:

@@ -68,9 +68,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.control.base import GRAVITY_M_S2, RobotInfo, Stabilizer
-from poise.robot.estimator import RobotState
-from poise.robot.ik import BodyReference
+from poise.control.base import Stabilizer
+from poise.physics import GRAVITY_M_S2
+from poise.types import BodyReference, RobotInfo, RobotState
 
 FloatArray = NDArray[np.float64]
 

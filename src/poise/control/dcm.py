@@ -33,7 +33,7 @@ and, as in the ZMP controller, it moves the CoM plan
 acceleration in the reference so the compliant servos carry the motion's
 torques. The pelvis makes the plan's step at its standing height
 (:meth:`poise.control.base.Stabilizer.pelvis_motion`); the torso is held upright. No QP is solved: the saturation is
-always feasible, and ``infeasible_samples`` stays 0.
+always feasible, and no sample is ever ``qp_infeasible``.
 """
 
 from __future__ import annotations
@@ -44,10 +44,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.control.base import GRAVITY_M_S2, RobotInfo, Stabilizer
+from poise.control.base import Stabilizer
+from poise.physics import GRAVITY_M_S2
+from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.plan import ReferencePlan
-from poise.robot.estimator import RobotState
-from poise.robot.ik import BodyReference
 
 FloatArray = NDArray[np.float64]
 

@@ -30,13 +30,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from poise.control.attitude import FIRST_ORDER_ATTITUDE, AttitudeController, AttitudeParams
-from poise.control.base import RobotInfo, Stabilizer
+from poise.control.base import Stabilizer
+from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.zmp import ZmpController, ZmpParams
 from poise.epsac import RobustVia
 from poise.geometry import cross3
 from poise.models import hip_compensation
-from poise.robot.estimator import RobotState
-from poise.robot.ik import BodyReference, rotation_from_pitch_roll
+from poise.rotations import rotation_from_pitch_roll
 
 FloatArray = NDArray[np.float64]
 
@@ -67,10 +67,8 @@ class IntegratedNoCompensation(Stabilizer):
             part._start(state, info)
 
     def _step(self, state: RobotState) -> BodyReference:
-        before = self.zmp.infeasible_samples + self.attitude.infeasible_samples
         step, velocity, acceleration = self.zmp.com_motion(state)
         angle, rate, angular_acceleration = self.attitude.torso_motion(state)
-        self.infeasible_samples += self.zmp.infeasible_samples + self.attitude.infeasible_samples > before
         pelvis, pelvis_velocity, pelvis_acceleration = self.pelvis_motion(state, step, velocity, acceleration)
         if self.compensate:
             shift, shift_velocity, shift_acceleration = self._compensation(state, angle, rate, angular_acceleration)
@@ -84,6 +82,10 @@ class IntegratedNoCompensation(Stabilizer):
             torso_pitch_acceleration_rad_s2=angular_acceleration[0],
             torso_roll_acceleration_rad_s2=angular_acceleration[1],
         )
+
+    def qp_infeasible(self) -> bool:
+        """Whether any of the four loops' QPs had no solution inside its bounds in the last step."""
+        return self.zmp.qp_infeasible() or self.attitude.qp_infeasible()
 
     def _compensation(self, state: RobotState, angle: FloatArray, rate: FloatArray,
                       angular_acceleration: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:

@@ -33,7 +33,7 @@ seed's equation 14: c̈ ∈ [(c − p_max)·g/z_c, (c − p_min)·g/z_c]. As in 
 controller, it moves the CoM plan (:class:`poise.control.plan.ReferencePlan`),
 with its velocity and acceleration in the reference; the pelvis makes the
 plan's step at its standing height and the torso is held upright. No QP is solved (the
-clipping interval is never empty): ``infeasible_samples`` stays 0.
+clipping interval is never empty): no sample is ever ``qp_infeasible``.
 """
 
 from __future__ import annotations
@@ -43,11 +43,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.control.base import GRAVITY_M_S2, RobotInfo, Stabilizer
+from poise.control.base import Stabilizer
+from poise.physics import GRAVITY_M_S2
+from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.plan import ReferencePlan
 from poise.models import cart_table_model
-from poise.robot.estimator import RobotState
-from poise.robot.ik import BodyReference
 
 FloatArray = NDArray[np.float64]
 

@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from poise.control.base import RobotInfo, Stabilizer
-from poise.robot.estimator import RobotState
-from poise.robot.ik import BodyReference
+from poise.control.base import Stabilizer
+from poise.types import BodyReference, RobotInfo, RobotState
 
 
 class OpenLoop(Stabilizer):

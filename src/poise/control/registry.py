@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from poise.errors import UnknownNameError
+from poise.errors import ConfigError, UnknownNameError, quote
 from poise.control.attitude import AttitudeController
 from poise.control.base import Stabilizer
 from poise.control.compliant import CompliantStabilizer
@@ -23,6 +23,30 @@ class UnknownController(UnknownNameError):
 
     def __init__(self, name: str) -> None:
         super().__init__("controller", "controller", name, CONTROLLERS)
+
+
+def register_controller(cls: type[Stabilizer]) -> type[Stabilizer]:
+    """Make a stabilizer class known by its ``name`` to scenarios, :func:`make_controller` and ``poise run``.
+
+    Usable as a class decorator. A name already taken by another class is
+    refused (:class:`~poise.errors.ConfigError`); registering the same class
+    again is a no-op. Registration lives in this process: a sweep's Dask
+    workers know the class if they import the module that registers it.
+
+    Raises:
+        ConfigError: ``cls`` is no :class:`Stabilizer` subclass, has no ``name``, or the name is taken.
+    """
+    if not (isinstance(cls, type) and issubclass(cls, Stabilizer)):
+        raise ConfigError(f"register_controller: {quote(cls)} is not a Stabilizer subclass")
+    name = getattr(cls, "name", None)
+    if not isinstance(name, str) or not name or name != name.strip() or "," in name:
+        raise ConfigError(f"register_controller: {cls.__name__}.name must be a non-empty name without commas or"
+                          f" surrounding spaces (got {quote(name)})")
+    if CONTROLLERS.get(name, cls) is not cls:
+        raise ConfigError(f"register_controller: the name {quote(name)} is taken by {CONTROLLERS[name].__name__};"
+                          f" taken: {', '.join(CONTROLLERS)}")
+    CONTROLLERS[name] = cls
+    return cls
 
 
 #: The scenario's ``robust_mode`` values: how every EPSAC loop of a controller treats its robustness.

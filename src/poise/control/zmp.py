@@ -34,12 +34,11 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.control.base import RobotInfo, Stabilizer
+from poise.control.base import Stabilizer
+from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.plan import ReferencePlan
 from poise.epsac import DisturbanceModel, Epsac, QpStatus, RobustVia
 from poise.models import cart_table_model
-from poise.robot.estimator import RobotState
-from poise.robot.ik import BodyReference
 
 FloatArray = NDArray[np.float64]
 
@@ -162,9 +161,12 @@ class ZmpController(Stabilizer):
             com, velocity = float(state.com_m[k]), float(state.com_velocity_m_s[k])
             zmp = float(state.zmp_m[k]) if measured else axis.model_zmp(com)
             acceleration[k] = axis.acceleration(com, velocity, zmp, box[0, k], box[1, k], self.target[k])
-        self.infeasible_samples += any(axis.infeasible for axis in self.axes)
         step, velocity = self.com_step(state, acceleration)
         return step, velocity, acceleration
+
+    def qp_infeasible(self) -> bool:
+        """Whether either axis's QP had no solution inside its bounds in the last step."""
+        return any(axis.infeasible for axis in self.axes)
 
     def _step(self, state: RobotState) -> BodyReference:
         _, _, acceleration = self.com_motion(state)

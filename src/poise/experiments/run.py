@@ -6,39 +6,13 @@ import json
 import math
 import shutil
 import tempfile
-from dataclasses import dataclass
 from pathlib import Path
 
 import yaml
 
-from poise.config import Scenario
-from poise.experiments.metrics import compute_metrics, contact_onset_s
+from poise.loop import RunOutcome
+from poise.loop import run as run_scenario  # noqa: F401 - callers renamed once the experiments branch is in
 from poise.sim.log import CHANNELS, save_log
-from poise.sim.simulator import RunResult, Simulation
-
-
-@dataclass(frozen=True, eq=False)
-class RunOutcome:
-    """A run and its metrics."""
-
-    result: RunResult
-    metrics: dict[str, float | bool]
-
-
-def run_scenario(scenario: Scenario, progress=None) -> RunOutcome:  # type: ignore[no-untyped-def]
-    """Simulate ``scenario`` and compute its metrics."""
-    result = Simulation(scenario).run(progress)
-    metrics = compute_metrics(
-        result.log,
-        direction_deg=scenario.disturbance_direction_deg,
-        onset_s=contact_onset_s(result.log, scenario.disturbance_onset_s),
-        fell=result.fell,
-        infeasible_samples=result.infeasible_samples,
-        wall_time_s=result.wall_time_s,
-        control_dt_s=scenario.control_dt_s,
-        torque_limits_nm=result.info.joint_torque_limits_nm,
-    )
-    return RunOutcome(result, metrics)
 
 
 def json_ready(value: object) -> object:

@@ -15,8 +15,7 @@ from __future__ import annotations
 
 from poise.epsac import LinearModel
 from poise.epsac.validation import require_positive
-
-GRAVITY_M_S2 = 9.81
+from poise.physics import GRAVITY_M_S2
 
 
 def cart_table_model(com_height_m: float, ts: float, gravity_m_s2: float = GRAVITY_M_S2) -> LinearModel:

@@ -26,7 +26,7 @@ on the sole plane, x forward.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
@@ -36,7 +36,8 @@ from poise.geometry import convex_hull
 from poise.robot.limits import Limits
 from poise.robot.model import RobotModel
 from poise.robot.plausibility import Plausibility
-from poise.robot.sensors import SensorReadings
+from poise.rotations import tilt_rates, torso_angles
+from poise.types import RobotState, SensorReadings
 
 FloatArray = NDArray[np.float64]
 
@@ -54,64 +55,6 @@ class EstimatorParams:
 
     contact_load_n: float = 10.0
     velocity_cutoff_hz: float = 50.0
-
-
-@dataclass(frozen=True, eq=False)
-class RobotState:
-    """The robot as the estimator sees it (world frame of the feet, SI units).
-
-    Attributes:
-        time_s: sample time.
-        com_m, com_velocity_m_s: whole-body CoM and its velocity, (3,).
-        zmp_m: the ZMP from the F/T sensors, (2,) (NaN when no foot is loaded).
-        support_polygon_m: (k, 2) counter-clockwise vertices.
-        torso_pitch_rad, torso_roll_rad: torso inclination.
-        torso_pitch_rate_rad_s, torso_roll_rate_rad_s: their rates.
-        pelvis_position_m: (3,); pelvis_quat: (4,) w, x, y, z.
-        foot_loads_n: (2,) vertical load on each foot, left then right.
-        sole_positions_m: (2, 3) sole-site positions.
-        joint_positions_rad, joint_velocities_rad_s: encoders, actuator order.
-        support_tilt_rad, support_tilt_rate_rad_s: (2,) (pitch, roll) of the
-            soles, load-weighted, and their rates: zero while the feet are flat.
-            The IK places the body relative to flat feet, so a reference
-            realigned to a measured world angle must take the feet's tilt out
-            (:meth:`poise.control.attitude.AttitudeController.torso_motion`).
-        fault: None, or what was wrong with this sample's readings (the state
-            is then the last good one, with this flag and the new time).
-    """
-
-    time_s: float
-    com_m: FloatArray
-    com_velocity_m_s: FloatArray
-    zmp_m: FloatArray
-    support_polygon_m: FloatArray
-    torso_pitch_rad: float
-    torso_roll_rad: float
-    torso_pitch_rate_rad_s: float
-    torso_roll_rate_rad_s: float
-    pelvis_position_m: FloatArray
-    pelvis_quat: FloatArray
-    foot_loads_n: FloatArray
-    sole_positions_m: FloatArray
-    joint_positions_rad: FloatArray
-    joint_velocities_rad_s: FloatArray
-    support_tilt_rad: FloatArray = field(default_factory=lambda: np.zeros(2))
-    support_tilt_rate_rad_s: FloatArray = field(default_factory=lambda: np.zeros(2))
-    fault: str | None = None
-
-
-def torso_angles(rotation: FloatArray) -> tuple[float, float]:
-    """(pitch, roll) of a body whose world rotation matrix is ``rotation`` (3 × 3)."""
-    zx, zy, zz = rotation[0, 2], rotation[1, 2], rotation[2, 2]
-    return math.atan2(zx, zz), math.atan2(-zy, zz)
-
-
-def _tilt_rates(z_axis: FloatArray, omega: FloatArray) -> tuple[float, float]:
-    """d/dt of (atan2(z_x, z_z), atan2(−z_y, z_z)) for a z axis turning at ω (ż = ω × z)."""
-    zx, zy, zz = float(z_axis[0]), float(z_axis[1]), float(z_axis[2])
-    wx, wy, wz = float(omega[0]), float(omega[1]), float(omega[2])
-    dx, dy, dz = wy * zz - wz * zy, wz * zx - wx * zz, wx * zy - wy * zx
-    return (zz * dx - zx * dz) / (zx * zx + zz * zz), -(zz * dy - zy * dz) / (zy * zy + zz * zz)
 
 
 class Estimator:
@@ -208,7 +151,7 @@ class Estimator:
             turn = data.site_xmat[foot.sole_site].reshape(3, 3) @ at_reset.T  # the sole's turn since reset
             tilt += w * np.array(torso_angles(turn))
             # the base's linear velocity (still zero in v here) does not turn a sole
-            tilt_rate += w * np.array(_tilt_rates(turn[:, 2], self._jac_r @ v))
+            tilt_rate += w * np.array(tilt_rates(turn[:, 2], self._jac_r @ v))
         v[d0 : d0 + 3] = base_velocity
         mujoco.mj_jacSubtreeCom(model, data, self._jac_com, robot.pelvis)
         com_velocity = self._jac_com @ v
@@ -217,7 +160,7 @@ class Estimator:
 
         torso_rot = data.xmat[robot.torso].reshape(3, 3)
         pitch, roll = torso_angles(torso_rot)
-        pitch_rate, roll_rate = _tilt_rates(torso_rot[:, 2], omega)
+        pitch_rate, roll_rate = tilt_rates(torso_rot[:, 2], omega)
         zmp = self._zmp(readings, loads, contact, base)
         polygon = self._polygon(contact)
 

@@ -48,7 +48,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from poise.errors import install_hint
-from poise.robot.ik import rotation_error
+from poise.rotations import rotation_error
 from poise.robot.spec import FootSpec, PushPoint, RobotSpec, SpecError
 
 FloatArray = NDArray[np.float64]

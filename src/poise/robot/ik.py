@@ -26,40 +26,17 @@ The tests check this solver's answers by MuJoCo's forward kinematics.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
 from poise.robot.model import RobotModel
+from poise.rotations import rotation_error, rotation_from_pitch_roll
+from poise.types import BodyReference, IkSolution
 
 FloatArray = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class BodyReference:
-    """What a stabilizer asks of the body (world frame of the feet).
-
-    Attributes:
-        pelvis_position_m: (3,) pelvis origin.
-        torso_pitch_rad, torso_roll_rad: torso inclination (pitch +: leaning forward; roll +: about +x, leaning right).
-        pelvis_velocity_m_s, pelvis_acceleration_m_s2: (3,) the motion the
-            stabilizer commands through the pelvis (zero: hold).
-        torso_pitch_rate_rad_s, torso_roll_rate_rad_s, torso_pitch_acceleration_rad_s2,
-        torso_roll_acceleration_rad_s2: likewise for the torso.
-    """
-
-    pelvis_position_m: FloatArray
-    torso_pitch_rad: float = 0.0
-    torso_roll_rad: float = 0.0
-    pelvis_velocity_m_s: FloatArray = field(default_factory=lambda: np.zeros(3))
-    pelvis_acceleration_m_s2: FloatArray = field(default_factory=lambda: np.zeros(3))
-    torso_pitch_rate_rad_s: float = 0.0
-    torso_roll_rate_rad_s: float = 0.0
-    torso_pitch_acceleration_rad_s2: float = 0.0
-    torso_roll_acceleration_rad_s2: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -78,53 +55,6 @@ class IkParams:
     tolerance_m: float = 1e-6
     tolerance_rad: float = 1e-5
     max_iterations: int = 20
-
-
-@dataclass(frozen=True, eq=False)
-class IkResult:
-    """Joint targets and how well they meet the reference.
-
-    Attributes:
-        joint_positions_rad: targets for every actuated joint (actuator order).
-        position_error_m: the largest foot position residual.
-        orientation_error_rad: the largest foot orientation residual.
-        iterations: Newton iterations used.
-        reachable: both residuals within tolerance; if not, the targets are the
-            best effort (the closest pose within the joint limits).
-    """
-
-    joint_positions_rad: FloatArray
-    position_error_m: float
-    orientation_error_rad: float
-    iterations: int
-    reachable: bool
-
-
-def rotation_from_pitch_roll(pitch_rad: float, roll_rad: float) -> FloatArray:
-    """The heading-free tilt whose z axis has the given pitch and roll.
-
-    With the estimator's definitions pitch = atan2(z_x, z_z) and
-    roll = atan2(−z_y, z_z), the z axis is ∝ (tan pitch, −tan roll, 1); the
-    x axis is world x made orthogonal to it, and y = z × x.
-    """
-    # Plain floats: this runs every control tick and numpy's small-array calls cost ~10 µs each.
-    zx, zy = math.tan(pitch_rad), -math.tan(roll_rad)
-    norm = math.sqrt(zx * zx + zy * zy + 1.0)
-    zx, zy, zz = zx / norm, zy / norm, 1.0 / norm
-    xx, xy, xz = 1.0 - zx * zx, -zx * zy, -zx * zz  # world x minus its z component
-    norm = math.sqrt(xx * xx + xy * xy + xz * xz)
-    xx, xy, xz = xx / norm, xy / norm, xz / norm
-    yx, yy, yz = zy * xz - zz * xy, zz * xx - zx * xz, zx * xy - zy * xx  # z × x
-    return np.array([[xx, yx, zx], [xy, yy, zy], [xz, yz, zz]])
-
-
-def rotation_error(target: FloatArray, current: FloatArray) -> FloatArray:
-    """½·vee(R* Rᵀ − R R*ᵀ): sin(angle)·axis of target·currentᵀ (world frame, rad).
-
-    Exact at zero and first-order accurate near it, which is what Newton needs.
-    """
-    m = target @ current.T
-    return 0.5 * np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
 
 
 class LegIK:
@@ -175,21 +105,43 @@ class LegIK:
         torso = rotation_from_pitch_roll(reference.torso_pitch_rad, reference.torso_roll_rad)
         return torso @ self._torso_in_pelvis.T
 
-    def solve(self, reference: BodyReference) -> IkResult:
-        """Joint targets for ``reference``: Newton from the last solution, and
-        from the standing posture again if that does not converge."""
-        result = self._newton(reference)
-        if not result.reachable:
-            warm = self._solution.copy()
+    def solve(self, reference: BodyReference) -> IkSolution:
+        """The configuration and motion that meet ``reference``: Newton from the last
+        solution, and from the standing posture again if that does not converge."""
+        errors, iterations = self._newton(reference)
+        if not self._reachable(errors):
+            warm, warm_errors, warm_iterations = self._solution.copy(), errors, iterations
             self.reset()
-            cold = self._newton(reference)
-            if cold.position_error_m + cold.orientation_error_rad <= result.position_error_m + result.orientation_error_rad:
-                return cold
-            self._solution[:] = warm
-        return result
+            errors, iterations = self._newton(reference)
+            if sum(errors) > sum(warm_errors):  # the warm start came closer: back to it
+                self._solution[:] = warm
+                errors, iterations = warm_errors, warm_iterations
+        qvel, qacc = self._motion(reference)
+        q = self._solution
+        return IkSolution(
+            qpos=q.copy(),
+            qvel=qvel,
+            qacc=qacc,
+            joint_positions_rad=q[self.robot.joint_qpos].copy(),
+            position_error_m=float(errors[0]),
+            orientation_error_rad=float(errors[1]),
+            iterations=iterations,
+            reachable=self._reachable(errors),
+        )
 
-    def _newton(self, reference: BodyReference) -> IkResult:
-        """Damped Newton iterations from the current solution."""
+    def _reachable(self, errors: tuple[float, float]) -> bool:
+        """Both foot residuals (position m, orientation rad) within tolerance."""
+        return bool(errors[0] <= self.params.tolerance_m and errors[1] <= self.params.tolerance_rad)
+
+    def _kinematics_at_solution(self) -> None:
+        """Kinematics of the working data at the current solution (for the Jacobians of the motion)."""
+        self._data.qpos[:] = self._solution
+        mujoco.mj_kinematics(self.robot.model, self._data)
+        mujoco.mj_comPos(self.robot.model, self._data)
+
+    def _newton(self, reference: BodyReference) -> tuple[tuple[float, float], int]:
+        """Damped Newton iterations from the current solution, which becomes the best iterate;
+        its (position, orientation) residuals (m, rad) and the iterations used."""
         robot, model, data, params = self.robot, self.robot.model, self._data, self.params
         q = self._solution
         q0 = robot.root_qpos
@@ -216,26 +168,11 @@ class LegIK:
                 idx = foot.leg_qpos
                 q[idx] = np.clip(q[idx] + step[6 * k : 6 * k + 6], foot.leg_range[:, 0], foot.leg_range[:, 1])
         q[:] = best_q
-        data.qpos[:] = q
-        mujoco.mj_kinematics(model, data)
-        mujoco.mj_comPos(model, data)
-        position_error, orientation_error = best_error
-        reachable = position_error <= params.tolerance_m and orientation_error <= params.tolerance_rad
-        return IkResult(
-            joint_positions_rad=q[robot.joint_qpos].copy(),
-            position_error_m=float(position_error),
-            orientation_error_rad=float(orientation_error),
-            iterations=iterations,
-            reachable=bool(reachable),
-        )
+        self._kinematics_at_solution()
+        return (float(best_error[0]), float(best_error[1])), iterations
 
-    @property
-    def configuration(self) -> FloatArray:
-        """The full configuration (qpos) of the last solution."""
-        return self._solution.copy()
-
-    def motion(self, reference: BodyReference) -> tuple[FloatArray, FloatArray]:
-        """(qvel, qacc) of the last solution moving as the reference asks, feet still.
+    def _motion(self, reference: BodyReference) -> tuple[FloatArray, FloatArray]:
+        """(qvel, qacc) of the solution moving as the reference asks, feet still.
 
         The pelvis twist is the reference's linear velocity and the angular
         velocity (roll rate, pitch rate, 0) (small tilts), the legs the joint

@@ -5,10 +5,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from poise.control.base import RobotInfo
+from poise.types import BodyReference, RobotInfo
 from poise.geometry import convex_hull
-from poise.robot.estimator import torso_angles
-from poise.robot.ik import BodyReference, LegIK
+from poise.rotations import torso_angles
+from poise.robot.ik import LegIK
 from poise.robot.model import RobotModel
 
 #: Half the pelvis displacement of the central difference behind ``com_per_pelvis`` (m).
@@ -29,8 +29,7 @@ def com_per_pelvis(robot: RobotModel) -> np.ndarray:
     pitch, roll = torso_angles(standing.xmat[robot.torso].reshape(3, 3))
 
     def com(offset: np.ndarray) -> np.ndarray:
-        ik.solve(BodyReference(pelvis + offset, pitch, roll))
-        data.qpos[:] = ik.configuration
+        data.qpos[:] = ik.solve(BodyReference(pelvis + offset, pitch, roll)).qpos
         mujoco.mj_kinematics(model, data)
         mujoco.mj_comPos(model, data)
         return data.subtree_com[robot.pelvis].copy()

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-GRAVITY_M_S2 = 9.81
+from poise.physics import GRAVITY_M_S2
 
 
 @dataclass(frozen=True)

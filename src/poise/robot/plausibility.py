@@ -13,9 +13,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.robot.limits import GRAVITY_M_S2, Limits
+from poise.physics import GRAVITY_M_S2
+from poise.robot.limits import Limits
 from poise.robot.model import RobotModel
-from poise.robot.sensors import SensorReadings
+from poise.types import SensorReadings
 
 FloatArray = NDArray[np.float64]
 

@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 
 from poise.config import SensorFaultConfig, SensorNoiseConfig
-from poise.robot.sensors import SensorReadings
+from poise.types import SensorReadings
 
 
 class SensorModel:

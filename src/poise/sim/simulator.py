@@ -1,57 +1,58 @@
-"""The closed loop: physics at ``physics_dt_s``, control every ``control_dt_s``.
+"""The simulated robot, stepped one control period at a time: physics, disturbances, sensors, truth.
 
-Each control period:
+:class:`Simulator` is the robot side of the closed loop; a
+:class:`~poise.pipeline.BalancePipeline` (or a user's own controller) is the
+other. Physics runs at ``physics_dt_s``; each :meth:`Simulator.step` is one
+control period:
 
-1. ``mj_step1``: kinematics, contacts and the position/velocity sensors of
-   the current state (encoders, IMU orientation and gyro); the ankle F/T
-   sensors and the accelerometer are acceleration-stage sensors and come
-   from the previous physics step (1 ms old at 1 kHz, like a sensor's latency);
-2. sensors → estimator (which rejects implausible readings) → stabilizer →
-   IK → servo targets that carry the torques of the commanded motion
-   (:mod:`poise.robot.servo`), through the last guard
+1. the targets go through the last guard
    (:class:`~poise.robot.target_guard.TargetGuard`: finite, within the joint
-   ranges, at most the maximum joint speed; for stiff joints on every
-   physics step's constraint target);
-3. ``mj_step2`` with the disturbances of this instant, then the remaining
+   ranges, at most the maximum joint speed; for stiff joints on every physics
+   step's constraint target) to the actuators;
+2. ``mj_step2`` with the disturbances of this instant, then the remaining
    physics steps of the period with ``mj_step``;
-4. ground truth of the period's first instant (kinematics after ``mj_step1``,
+3. ground truth of the period's first instant (kinematics after ``mj_step1``,
    contact forces of the same contacts after ``mj_step2``) for the log and the
-   fall classifier.
+   fall classifier;
+4. ``mj_step1`` of the next period: kinematics, contacts and the
+   position/velocity sensors of its state (encoders, IMU orientation and
+   gyro); the ankle F/T sensors and the accelerometer are acceleration-stage
+   sensors and come from the previous physics step (1 ms old at 1 kHz, like a
+   sensor's latency). Those readings, through the sensor model (noise, delay,
+   faults), are what ``step`` returns.
 
 The simulated robot and the controller's model are separate MuJoCo models:
-the estimator and the IK never see the simulator's state.
+nothing the simulator knows reaches a controller except the readings.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
 from poise.config import Scenario
-from poise.control.base import RobotInfo, Stabilizer
-from poise.control.registry import make_controller
+from poise.experiments.metrics import compute_metrics, contact_onset_s
 from poise.geometry import signed_distance
-from poise.robot.estimator import Estimator
 from poise.robot.actuation import StiffJoints, add_stiff_joints
-from poise.robot.servo import ServoCommand, tracking_schedule
-from poise.robot.ik import LegIK
 from poise.robot.info import robot_info
 from poise.robot.limits import Limits
 from poise.robot.model import RobotModel
 from poise.robot.registry import robot_spec
 from poise.robot.sensors import SensorReader
+from poise.robot.servo import ServoCommand
 from poise.robot.target_guard import TargetGuard
 from poise.sim.disturbances import Ball, Push, add_ball, resolve_point
 from poise.sim.falls import FallClassifier
 from poise.sim.log import RunLog
 from poise.sim.mismatch import apply_mismatch
 from poise.sim.sensor_model import SensorModel
-from poise.sim.truth import TruthProbe
+from poise.sim.truth import TrueState, TruthProbe
+from poise.types import JointTargets, RobotInfo, RobotSetup, SensorReadings, StepReport
 
 FloatArray = NDArray[np.float64]
 
@@ -66,8 +67,6 @@ class RunResult:
         fell: whether the robot fell; fall_time_s and fall_reason say when and how.
         info: what the controller knew of the robot.
         wall_time_s: wall-clock time of the loop.
-        infeasible_samples, fault_samples: the stabilizer's counts.
-        target_guard_samples: control periods in which the last guard changed a joint target.
     """
 
     scenario: Scenario
@@ -77,9 +76,21 @@ class RunResult:
     fall_reason: str | None
     info: RobotInfo
     wall_time_s: float
-    infeasible_samples: int
-    fault_samples: int
-    target_guard_samples: int
+
+    @property
+    def infeasible_samples(self) -> int:
+        """Control periods in which the stabilizer's QP was infeasible."""
+        return int(np.count_nonzero(self.log["qp_infeasible"] > 0))
+
+    @property
+    def fault_samples(self) -> int:
+        """Control periods whose readings the estimator flagged faulty (the stabilizer held its reference)."""
+        return int(np.count_nonzero(self.log["sensor_fault"] > 0))
+
+    @property
+    def target_guard_samples(self) -> int:
+        """Control periods in which the last guard changed a joint target."""
+        return int(np.count_nonzero(self.log["target_guarded"] > 0))
 
     @property
     def simulated_s(self) -> float:
@@ -103,19 +114,33 @@ def build_models(scenario: Scenario) -> tuple[RobotModel, RobotModel]:
     return sim_robot, controller_robot
 
 
-class Simulation:
-    """One scenario, ready to run.
+class Simulator:
+    """One scenario's simulated robot, stepped one control period at a time.
+
+    ``reset()`` returns the first readings; ``step(targets)`` applies one
+    control period's joint targets and returns the next readings; ``done``
+    says when the run is over (its duration reached, or the robot fell);
+    ``result()`` and ``metrics()`` give the log and its metrics::
+
+        sim = Simulator(scenario)
+        pipeline = BalancePipeline(sim.robot, controller="integrated")
+        readings = sim.reset()
+        while not sim.done:
+            readings = sim.step(pipeline.step(readings))
+        sim.metrics()["fell"]
 
     Args:
-        scenario: the validated scenario.
-        controller: a stabilizer to use instead of ``scenario.controller``'s default.
+        scenario: the validated scenario: robot, timing, disturbances, mismatch, sensors.
+
+    Attributes:
+        robot: the robot as a controller connects to it (its spec, periods and actuation).
+        sim_robot: the simulated robot (mismatched, with any ball and stiff motors).
     """
 
-    def __init__(self, scenario: Scenario, controller: Stabilizer | None = None) -> None:
+    def __init__(self, scenario: Scenario) -> None:
         self.scenario = scenario
-        self.sim_robot, self.controller_robot = build_models(scenario)
-        self.controller = controller if controller is not None else make_controller(
-            scenario.controller, scenario.robust_strength, scenario.robust_mode)
+        self.sim_robot, self._nominal = build_models(scenario)
+        self.robot = RobotSetup(self._nominal.spec, scenario.control_dt_s, scenario.physics_dt_s, scenario.actuation)
         model, spec = self.sim_robot.model, self.sim_robot.spec
         self.push = (
             Push(scenario.push, resolve_point(model, spec, scenario.push.body, "push.body"))
@@ -125,139 +150,151 @@ class Simulation:
             Ball(scenario.ball, model, resolve_point(model, spec, scenario.ball.body, "ball.body"))
             if scenario.ball is not None else None
         )
+        self._ticks = int(round(scenario.duration_s / scenario.control_dt_s))
+        self.data: mujoco.MjData | None = None
 
-    def run(self, progress: Callable[[float], None] | None = None) -> RunResult:
-        """Simulate; ``progress`` is called with the simulated time now and then."""
-        sc = self.scenario
-        sim, ctl = self.sim_robot, self.controller_robot
-        model = sim.model
-        data = sim.standing_data()
+    @cached_property
+    def info(self) -> RobotInfo:
+        """What a controller knows of the robot: from its nominal model, as a pipeline computes it."""
+        return robot_info(self._nominal, self.scenario.control_dt_s)
+
+    def reset(self) -> SensorReadings:
+        """Stand the robot up, its servos holding the standing posture; the first readings."""
+        sc, sim = self.scenario, self.sim_robot
+        self.data = data = sim.standing_data()
         if self.ball is not None:
             self.ball.place(data)
-            mujoco.mj_forward(model, data)
-        reader = SensorReader(sim)
-        sensors = SensorModel(sc.sensors, sc.sensor_fault, sc.control_dt_s, sc.seed)
-        estimator = Estimator(ctl, sc.control_dt_s)
-        ik = LegIK(ctl)
-        carry_torque = sc.actuation == "series-elastic"
-        servo = ServoCommand(ctl) if carry_torque else None
-        stiff = None if carry_torque else StiffJoints(sim)
-        if servo is not None:
-            data.ctrl[:] = servo.targets(ctl.stand_qpos)
-        guard = self._target_guard(data)
-        info = robot_info(ctl, sc.control_dt_s)
-        probe = TruthProbe(sim)
-        falls = FallClassifier(sim, probe, float(data.xpos[sim.pelvis][2]))
-        controller = self.controller
+            mujoco.mj_forward(sim.model, data)
+        self._reader = SensorReader(sim)
+        self._sensors = SensorModel(sc.sensors, sc.sensor_fault, sc.control_dt_s, sc.seed)
+        self._stiff = StiffJoints(sim) if sc.actuation == "stiff" else None
+        if self._stiff is None:
+            data.ctrl[:] = ServoCommand(self._nominal).targets(self._nominal.stand_qpos)
+        self._guard = self._target_guard(data)
+        self._probe = TruthProbe(sim)
+        self._falls = FallClassifier(sim, self._probe, float(data.xpos[sim.pelvis][2]))
+        self._log = RunLog(self._ticks, sim.model.nu, sim.model.nq)
+        self._tick = 0
+        self.fall_time_s: float | None = None
+        self.fall_reason: str | None = None
+        self._started = time.perf_counter()
+        self._wall_s = 0.0
+        return self._begin_period()
 
-        ticks = int(round(sc.duration_s / sc.control_dt_s))
-        log = RunLog(ticks, model.nu, model.nq)
-        state = estimator.reset(reader.read(data))
-        controller.reset(state, info)
-        fell_at: float | None = None
-        reason: str | None = None
-        infeasible_before = 0
-        zero3 = np.zeros(3)
-        started = time.perf_counter()
-        for tick in range(ticks):
-            guarded_before = guard.interventions
-            if stiff is not None:
-                stiff.save(data)
-            mujoco.mj_step1(model, data)
-            truth_now = probe.read(data, contact=(np.full(2, np.nan), 0.0))  # kinematics of this instant
-            qpos_now = data.qpos.copy()
-            t0 = time.perf_counter_ns()
-            state = estimator.update(sensors.deliver(reader.read(data)))
-            t1 = time.perf_counter_ns()
-            reference = controller.step(state)
-            t2 = time.perf_counter_ns()
-            solution = ik.solve(reference)
-            qvel, qacc = ik.motion(reference)
-            if carry_torque:  # series-elastic: the targets carry the commanded motion's torque
-                data.ctrl[:] = guard(servo.targets(ik.configuration, qvel, qacc))
-                targets = data.ctrl.copy()
-            else:  # stiff: joints tracking the IK's references alone (the paper's Fig. 1)
-                schedule = tracking_schedule(ctl, ik.configuration, qvel, qacc, sc.control_dt_s, sc.substeps)
-                commands = [guard(c) for c in stiff.constraint_targets(*schedule)]  # one per physics step
-                targets = commands[-1]
-            t3 = time.perf_counter_ns()
-            now = float(data.time)
-            force = self._disturb(data)
-            mujoco.mj_step2(model, data)
-            if stiff is not None:
-                stiff.limit(data)
-            contacts = probe.floor_contacts(data)
-            zmp_true, force_z = probe.contact_pressure(data, contacts)  # forces of the same instant
-            truth = replace(truth_now, zmp_m=zmp_true, contact_force_z_n=force_z)
-            infeasible = controller.infeasible_samples - infeasible_before
-            infeasible_before = controller.infeasible_samples
-            log.record({
-                "time_s": now,
-                "com_true_m": truth.com_m,
-                "com_velocity_true_m_s": truth.com_velocity_m_s,
-                "com_est_m": state.com_m,
-                "com_velocity_est_m_s": state.com_velocity_m_s,
-                "zmp_true_m": truth.zmp_m,
-                "zmp_est_m": state.zmp_m,
-                "zmp_margin_est_m": signed_distance(state.zmp_m, state.support_polygon_m)
-                if np.isfinite(state.zmp_m).all() else -np.inf,
-                "torso_pitch_true_rad": truth.torso_pitch_rad,
-                "torso_roll_true_rad": truth.torso_roll_rad,
-                "torso_pitch_est_rad": state.torso_pitch_rad,
-                "torso_roll_est_rad": state.torso_roll_rad,
-                "torso_pitch_rate_est_rad_s": state.torso_pitch_rate_rad_s,
-                "torso_roll_rate_est_rad_s": state.torso_roll_rate_rad_s,
-                "support_tilt_est_rad": state.support_tilt_rad,
-                "pelvis_ref_m": reference.pelvis_position_m,
-                "torso_pitch_ref_rad": reference.torso_pitch_rad,
-                "torso_roll_ref_rad": reference.torso_roll_rad,
-                "joint_positions_rad": state.joint_positions_rad,
-                "joint_targets_rad": targets,
-                "joint_torques_nm": data.actuator_force.copy() if stiff is None else stiff.torques(data),
-                "push_force_n": force,
-                "ball_momentum_ns": self.ball.momentum(data) if self.ball is not None else zero3,
-                "contact_force_z_n": truth.contact_force_z_n,
-                "foot_loads_n": state.foot_loads_n,
-                "ik_error_m": solution.position_error_m,
-                "estimator_us": (t1 - t0) / 1e3,
-                "controller_us": (t2 - t1) / 1e3,
-                "ik_us": (t3 - t2) / 1e3,
-                "sensor_fault": float(state.fault is not None),
-                "qp_infeasible": float(infeasible > 0),
-                "target_guarded": float(guard.interventions > guarded_before),
-                "qpos": qpos_now,
-            })
-            reason = falls.check(data, truth, contacts)
-            if reason is not None:
-                fell_at = now
-                break
+    @property
+    def done(self) -> bool:
+        """Whether the run is over: its duration simulated, or the robot fallen."""
+        return self.data is not None and (self.fall_reason is not None or self._tick >= self._ticks)
+
+    @property
+    def time_s(self) -> float:
+        """Simulated time now (s)."""
+        return float(self.data.time) if self.data is not None else 0.0
+
+    def step(self, targets: JointTargets) -> SensorReadings:
+        """One control period under ``targets``; the readings of the next period's start.
+
+        Raises:
+            RuntimeError: before :meth:`reset`, or after the run is ``done``.
+            ValueError: targets of the wrong shape for this robot and actuation.
+        """
+        if self.data is None or self.done:
+            raise RuntimeError("Simulator.step needs reset() first, and no step once done")
+        sc, sim, data, stiff = self.scenario, self.sim_robot, self.data, self._stiff
+        guarded_before = self._guard.interventions
+        commands = self._commands(targets)
+        now = float(data.time)
+        force = self._disturb(data)
+        mujoco.mj_step2(sim.model, data)
+        if stiff is not None:
+            stiff.limit(data)
+        contacts = self._probe.floor_contacts(data)
+        zmp_true, force_z = self._probe.contact_pressure(data, contacts)  # forces of the same instant
+        truth = replace(self._truth_now, zmp_m=zmp_true, contact_force_z_n=force_z)
+        self._record(now, truth, targets, data.ctrl.copy() if stiff is None else commands[-1],
+                     self._guard.interventions > guarded_before, force)
+        self._tick += 1
+        self.fall_reason = self._falls.check(data, truth, contacts)
+        if self.fall_reason is not None:
+            self.fall_time_s = now
+        else:
             for step in range(1, sc.substeps):
                 if stiff is not None:
                     stiff.hold(commands[step - 1])
                     stiff.save(data)
                 self._disturb(data)
-                mujoco.mj_step(model, data)
+                mujoco.mj_step(sim.model, data)
                 if stiff is not None:
                     stiff.limit(data)
-            if stiff is not None:  # the next tick's first step, whose constraints mj_step1 builds before the controller runs
+            if stiff is not None:  # the next period's first step, whose constraints mj_step1 builds
                 stiff.hold(commands[-1])
-            if progress is not None and tick % 100 == 0:
-                progress(float(data.time))
-        wall = time.perf_counter() - started
-        if progress is not None:
-            progress(float(data.time))
-        return RunResult(
-            scenario=sc,
-            log=log.arrays(),
-            fell=fell_at is not None,
-            fall_time_s=fell_at,
-            fall_reason=reason,
-            info=info,
-            wall_time_s=wall,
-            infeasible_samples=controller.infeasible_samples,
-            fault_samples=controller.fault_samples,
-            target_guard_samples=int(np.count_nonzero(log.arrays()["target_guarded"])),
-        )
+        if self.done:
+            self._wall_s = time.perf_counter() - self._started
+            return self._readings
+        return self._begin_period()
+
+    def result(self, info: RobotInfo | None = None) -> RunResult:
+        """The run so far: its log, how it ended, and ``info`` (default: :attr:`info`)."""
+        if self.data is None:
+            raise RuntimeError("Simulator.result needs reset() first")
+        wall = self._wall_s if self.done else time.perf_counter() - self._started
+        return RunResult(scenario=self.scenario, log=self._log.arrays(), fell=self.fall_reason is not None,
+                         fall_time_s=self.fall_time_s, fall_reason=self.fall_reason,
+                         info=info if info is not None else self.info, wall_time_s=wall)
+
+    def metrics(self) -> dict[str, float | bool]:
+        """The run's metrics (:func:`poise.experiments.metrics.compute_metrics`)."""
+        return run_metrics(self.result())
+
+    def _begin_period(self) -> SensorReadings:
+        """``mj_step1`` of the period now starting: its ground-truth kinematics, and its readings."""
+        data = self.data
+        if self._stiff is not None:
+            self._stiff.save(data)
+        mujoco.mj_step1(self.sim_robot.model, data)
+        self._truth_now = self._probe.read(data, contact=(np.full(2, np.nan), 0.0))  # kinematics of this instant
+        self._qpos_now = data.qpos.copy()
+        self._readings = self._sensors.deliver(self._reader.read(data))
+        return self._readings
+
+    def _commands(self, targets: JointTargets) -> list[FloatArray]:
+        """Send ``targets`` to the actuators through the last guard: the servos' targets now (series-elastic;
+        returns []), or the stiff motors' constraint targets, one per physics step of the period (returned)."""
+        sc, nu = self.scenario, self.sim_robot.model.nu
+        positions = np.asarray(targets.positions_rad, dtype=float)
+        rows = positions.shape[0] if positions.ndim == 2 else 0
+        allowed = (1,) if self._stiff is None else (1, sc.substeps)
+        if positions.ndim != 2 or positions.shape[1] != nu or rows not in allowed:
+            raise ValueError(f"joint targets must be ({' or '.join(str(k) for k in allowed)}, {nu}) for "
+                             f"{sc.actuation} joints; got shape {positions.shape}")
+        if self._stiff is None:
+            self.data.ctrl[:] = self._guard(positions[0])
+            return []
+        velocities = np.zeros_like(positions) if targets.velocities_rad_s is None else targets.velocities_rad_s
+        positions = np.broadcast_to(positions, (sc.substeps, nu))
+        velocities = np.broadcast_to(velocities, (sc.substeps, nu))
+        return [self._guard(c) for c in self._stiff.constraint_targets(positions, velocities)]
+
+    def _record(self, now: float, truth: TrueState, targets: JointTargets, applied: FloatArray, guarded: bool,
+                force: FloatArray) -> None:
+        """One row of the log: truth, what the actuators did, and the pipeline's report if the targets carry one."""
+        data = self.data
+        self._log.record({
+            "time_s": now,
+            "com_true_m": truth.com_m,
+            "com_velocity_true_m_s": truth.com_velocity_m_s,
+            "zmp_true_m": truth.zmp_m,
+            "torso_pitch_true_rad": truth.torso_pitch_rad,
+            "torso_roll_true_rad": truth.torso_roll_rad,
+            "joint_targets_rad": applied,
+            "joint_torques_nm": data.actuator_force.copy() if self._stiff is None else self._stiff.torques(data),
+            "push_force_n": force,
+            "ball_momentum_ns": self.ball.momentum(data) if self.ball is not None else np.zeros(3),
+            "contact_force_z_n": truth.contact_force_z_n,
+            "target_guarded": float(guarded),
+            "qpos": self._qpos_now,
+            **_report_channels(targets.report),
+        })
 
     def _target_guard(self, data: mujoco.MjData) -> TargetGuard:
         """The last guard for this run's actuation: per control period on the servos' targets, per
@@ -276,3 +313,56 @@ class Simulation:
         if self.push is None:
             return np.zeros(3)
         return self.push.apply(self.sim_robot.model, data)
+
+
+def _report_channels(report: StepReport | None) -> dict[str, object]:
+    """The log's channels of what the controller estimated and commanded (NaN without a report)."""
+    if report is None:
+        return {name: np.nan for name in _REPORT_CHANNELS} | {"sensor_fault": 0.0, "qp_infeasible": 0.0}
+    state, reference = report.state, report.reference
+    return {
+        "com_est_m": state.com_m,
+        "com_velocity_est_m_s": state.com_velocity_m_s,
+        "zmp_est_m": state.zmp_m,
+        "zmp_margin_est_m": signed_distance(state.zmp_m, state.support_polygon_m)
+        if np.isfinite(state.zmp_m).all() else -np.inf,
+        "torso_pitch_est_rad": state.torso_pitch_rad,
+        "torso_roll_est_rad": state.torso_roll_rad,
+        "torso_pitch_rate_est_rad_s": state.torso_pitch_rate_rad_s,
+        "torso_roll_rate_est_rad_s": state.torso_roll_rate_rad_s,
+        "support_tilt_est_rad": state.support_tilt_rad,
+        "pelvis_ref_m": reference.pelvis_position_m,
+        "torso_pitch_ref_rad": reference.torso_pitch_rad,
+        "torso_roll_ref_rad": reference.torso_roll_rad,
+        "joint_positions_rad": state.joint_positions_rad,
+        "foot_loads_n": state.foot_loads_n,
+        "ik_error_m": report.ik.position_error_m,
+        "estimator_us": report.estimator_us,
+        "controller_us": report.controller_us,
+        "ik_us": report.ik_us,
+        "sensor_fault": float(state.fault is not None),
+        "qp_infeasible": float(reference.qp_infeasible),
+    }
+
+
+#: The log channels a pipeline's report fills (NaN for targets without one).
+_REPORT_CHANNELS = (
+    "com_est_m", "com_velocity_est_m_s", "zmp_est_m", "zmp_margin_est_m", "torso_pitch_est_rad",
+    "torso_roll_est_rad", "torso_pitch_rate_est_rad_s", "torso_roll_rate_est_rad_s", "support_tilt_est_rad",
+    "pelvis_ref_m", "torso_pitch_ref_rad", "torso_roll_ref_rad", "joint_positions_rad", "foot_loads_n",
+    "ik_error_m", "estimator_us", "controller_us", "ik_us")
+
+
+def run_metrics(result: RunResult) -> dict[str, float | bool]:
+    """The metrics of a finished run (:func:`poise.experiments.metrics.compute_metrics`)."""
+    sc = result.scenario
+    return compute_metrics(
+        result.log,
+        direction_deg=sc.disturbance_direction_deg,
+        onset_s=contact_onset_s(result.log, sc.disturbance_onset_s),
+        fell=result.fell,
+        infeasible_samples=result.infeasible_samples,
+        wall_time_s=result.wall_time_s,
+        control_dt_s=sc.control_dt_s,
+        torque_limits_nm=result.info.joint_torque_limits_nm,
+    )

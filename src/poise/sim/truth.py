@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.robot.estimator import torso_angles
+from poise.rotations import torso_angles
 from poise.robot.model import RobotModel
 
 FloatArray = NDArray[np.float64]

@@ -1,0 +1,155 @@
+"""The user API: ``import poise``, a loop a user steps, the pipeline's parts, one error tree."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import poise
+from poise.sim.log import CHANNELS
+
+#: Channels that hold wall-clock time: the only ones two identical runs may differ in.
+TIMING_CHANNELS = {"estimator_us", "controller_us", "ik_us"}
+PAPER_PUSH = {"peak_n": 180.0, "duration_s": 0.1, "at_s": 0.5}
+
+
+def stepped(scenario: poise.Scenario, controller: str) -> poise.Simulator:
+    """The issue's loop, written as a user would."""
+    sim = poise.Simulator(scenario)
+    pipeline = poise.BalancePipeline(sim.robot, controller=controller)
+    readings = sim.reset()
+    while not sim.done:
+        readings = sim.step(pipeline.step(readings))
+    return sim
+
+
+@pytest.mark.parametrize("actuation", ["series-elastic", "stiff"])
+def test_a_loop_the_user_steps_is_poise_run_bit_for_bit(actuation: str) -> None:
+    """The Simulator ⇄ BalancePipeline loop gives poise.run's log (every physics channel) and metrics."""
+    scenario = poise.Scenario(robot="coman", controller="integrated", duration_s=1.2, push=PAPER_PUSH,
+                              actuation=actuation)
+    sim = stepped(scenario, "integrated")
+    outcome = poise.run(scenario)
+    mine = sim.result().log
+    assert set(mine) == set(CHANNELS)
+    for name in set(CHANNELS) - TIMING_CHANNELS:
+        np.testing.assert_array_equal(mine[name], outcome.log[name], err_msg=name)
+    timing_free = {k for k in outcome.metrics if not k.endswith("_us") and k != "real_time_factor"}
+    assert {k: sim.metrics()[k] for k in timing_free} == pytest.approx({k: outcome.metrics[k] for k in timing_free},
+                                                                        nan_ok=True)
+    assert sim.metrics()["fell"] == outcome.metrics["fell"]
+
+
+def test_the_simulator_reports_a_fall_and_stops() -> None:
+    """Open loop under the paper's push at the neck: done early, with the fall's time and reason."""
+    scenario = poise.Scenario(controller="open-loop", duration_s=4.0, push={**PAPER_PUSH, "body": "neck"})
+    sim = stepped(scenario, "open-loop")
+    assert sim.done and sim.result().fell and "tilted" in sim.result().fall_reason
+    assert sim.time_s < 4.0
+    with pytest.raises(RuntimeError, match="once done"):
+        sim.step(poise.JointTargets(np.zeros((1, sim.sim_robot.model.nu))))
+
+
+def test_targets_of_the_wrong_shape_are_refused_by_name() -> None:
+    sim = poise.Simulator(poise.Scenario(duration_s=0.1))
+    joints = sim.sim_robot.model.nu  # 25 on COMAN
+    with pytest.raises(RuntimeError, match="reset"):
+        sim.step(poise.JointTargets(np.zeros((1, joints))))
+    sim.reset()
+    with pytest.raises(ValueError, match=rf"joint targets must be \(1, {joints}\) for series-elastic joints"):
+        sim.step(poise.JointTargets(np.zeros((1, 3))))
+
+
+def test_a_pipeline_holds_the_standing_posture_until_its_first_good_reading() -> None:
+    """NaN readings before the start: standing targets, no report; then it starts on a good one."""
+    sim = poise.Simulator(poise.Scenario(duration_s=0.5))
+    pipeline = poise.BalancePipeline(sim.robot, "zmp")
+    good = sim.reset()
+    bad = poise.SensorReadings(**{**good.__dict__, "imu_gyro_rad_s": np.full(3, np.nan)})
+    standing = pipeline.step(bad)
+    assert standing.report is None and not pipeline.started
+    np.testing.assert_allclose(standing.positions_rad[0], sim.data.ctrl, atol=1e-12)  # what the servos hold
+    targets = pipeline.step(good)
+    assert pipeline.started and targets.report is not None and targets.report.state.fault is None
+    assert targets.report.ik.reachable and targets.report.ik.position_error_m < 1e-5
+
+
+def test_the_ik_solution_carries_the_motion_it_commands() -> None:
+    """The IK's answer holds the configuration, the joint rates that keep the feet still, and its residual."""
+    sim = poise.Simulator(poise.Scenario(duration_s=0.5))
+    pipeline = poise.BalancePipeline(sim.robot, "open-loop")
+    reference = poise.BodyReference(pipeline.info.standing_pelvis_m + [0.01, 0.0, 0.0],
+                                    pipeline.info.standing_torso_pitch_rad, pipeline.info.standing_torso_roll_rad,
+                                    pelvis_velocity_m_s=np.array([0.1, 0.0, 0.0]))
+    solution = pipeline.ik.solve(reference)
+    model = pipeline.model
+    np.testing.assert_array_equal(solution.joint_positions_rad, solution.qpos[model.joint_qpos])
+    assert solution.qvel[model.root_dof] == pytest.approx(0.1)  # the pelvis moves as asked …
+    import mujoco  # … and the soles do not: J_sole · q̇ = 0
+    data = mujoco.MjData(model.model)
+    data.qpos[:] = solution.qpos
+    mujoco.mj_forward(model.model, data)
+    jac = np.zeros((3, model.model.nv))
+    for foot in model.feet:
+        mujoco.mj_jacSite(model.model, data, jac, None, foot.sole_site)
+        assert np.abs(jac @ solution.qvel).max() < 1e-6
+
+
+def test_the_stabilizers_and_the_epsac_core_import_without_mujoco() -> None:
+    """control/, epsac/, models/ and the data types need no MuJoCo: import them with MuJoCo made unavailable."""
+    code = ("import sys; sys.modules['mujoco'] = None\n"
+            "import poise, poise.types, poise.rotations, poise.physics, poise.epsac, poise.models, poise.control\n"
+            "from poise.control.registry import CONTROLLERS\n"
+            "print(len(CONTROLLERS), 'mujoco' in sys.modules and sys.modules['mujoco'] is not None)\n")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split() == ["8", "False"]
+
+
+def test_poise_exports_the_user_api() -> None:
+    for name in ("Scenario", "Simulator", "BalancePipeline", "run", "make_controller", "register_controller",
+                 "PoiseError", "Stabilizer", "RobotState", "BodyReference", "RobotInfo"):
+        assert name in poise.__all__ and getattr(poise, name) is not None
+    with pytest.raises(AttributeError, match="no attribute 'Simulation'"):
+        poise.Simulation  # noqa: B018 - the old name is gone
+
+
+def test_one_error_tree_with_the_valid_names() -> None:
+    """Bad names and values are PoiseErrors on one line that list what is accepted."""
+    with pytest.raises(poise.UnknownNameError, match="available: open-loop, zmp, attitude") as unknown:
+        poise.make_controller("zmpp")
+    assert isinstance(unknown.value, poise.ConfigError) and isinstance(unknown.value, poise.PoiseError)
+    with pytest.raises(poise.ConfigError, match=r"^Scenario: push\.peak_n: Input should be greater than 0"):
+        poise.Scenario(push={"peak_n": -1.0, "duration_s": 0.1})
+    with pytest.raises(poise.ConfigError, match="^scenario: controller: unknown controller 'nope'; available: open-loop"):
+        poise.run({"controller": "nope"})
+
+
+def test_a_registered_stabilizer_runs_by_name_with_its_metrics() -> None:
+    """~10 lines of stabilizer, registered: scenarios accept its name, poise.run gives the metrics."""
+
+    class HoldStill(poise.Stabilizer):
+        name = "test-hold-still"
+
+        def _start(self, state: poise.RobotState, info: poise.RobotInfo) -> None:
+            pass
+
+        def _step(self, state: poise.RobotState) -> poise.BodyReference:
+            return self.standing_reference()
+
+    from poise.control.registry import CONTROLLERS
+
+    try:
+        assert poise.register_controller(HoldStill) is HoldStill
+        assert poise.register_controller(HoldStill) is HoldStill  # again: no-op
+        outcome = poise.run(poise.Scenario(controller="test-hold-still", duration_s=1.0, push=PAPER_PUSH))
+        assert not outcome.metrics["fell"] and outcome.metrics["com_dev_max_m"] > 0.0
+        with pytest.raises(poise.ConfigError, match="taken by HoldStill"):
+            poise.register_controller(type("Other", (HoldStill,), {}))
+        with pytest.raises(poise.ConfigError, match="not a Stabilizer subclass"):
+            poise.register_controller(int)  # type: ignore[arg-type]
+    finally:
+        CONTROLLERS.pop("test-hold-still", None)
