@@ -78,3 +78,26 @@ def test_tilt_rotation_matches_the_angle_definitions() -> None:
     np.testing.assert_allclose(rotation.T @ rotation, np.eye(3), atol=1e-12)
     assert np.linalg.det(rotation) == pytest.approx(1.0)
     assert torso_angles(rotation) == pytest.approx((0.3, -0.2))
+
+
+def test_an_unreachable_reference_moves_the_legs_that_keep_the_soles_still_at_the_pose_returned(
+        robot: RobotModel) -> None:
+    """Pelvis 5 cm above a crouch it was solved from, torso pitched 0.3 rad: out of reach, the warm start
+    comes closer than the standing posture and is returned; its joint rates are the ones that keep the
+    soles still at *that* pose (before the fix they were solved with the cold attempt's Jacobians, and the
+    soles moved at 4.4 cm/s)."""
+    ik = LegIK(robot)
+    standing = robot.standing_data()
+    pelvis = standing.xpos[robot.pelvis].copy()
+    ik.solve(BodyReference(pelvis + np.array([0.0, 0.0, -0.05]), 0.3, 0.0))
+    solution = ik.solve(BodyReference(pelvis + np.array([0.0, 0.0, 0.05]), 0.3, 0.0,
+                                      pelvis_velocity_m_s=np.array([0.2, 0.0, 0.0])))
+    assert not solution.reachable
+    data = mujoco.MjData(robot.model)
+    data.qpos[:] = solution.qpos
+    mujoco.mj_forward(robot.model, data)
+    jac_p, jac_r = np.zeros((3, robot.model.nv)), np.zeros((3, robot.model.nv))
+    for foot in robot.feet:
+        mujoco.mj_jacSite(robot.model, data, jac_p, jac_r, foot.sole_site)
+        assert np.abs(jac_p @ solution.qvel).max() < 1e-4  # m/s (the damped solve near a stretched knee: 4e-6)
+        assert np.abs(jac_r @ solution.qvel).max() < 1e-4  # rad/s

@@ -116,6 +116,7 @@ class LegIK:
             if sum(errors) > sum(warm_errors):  # the warm start came closer: back to it
                 self._solution[:] = warm
                 errors, iterations = warm_errors, warm_iterations
+                self._kinematics_at_solution()  # the motion's Jacobians at the configuration returned
         qvel, qacc = self._motion(reference)
         q = self._solution
         return IkSolution(
