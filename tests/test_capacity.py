@@ -82,11 +82,11 @@ def test_capacity_command_writes_the_map(tmp_path: Path) -> None:
 
 def rigid_rocking_factor() -> float:
     """√(I_edge/(m·ℓ²)) of COMAN standing, rigid, about its toe line or its heel line, the larger."""
-    from poise.robot.coman import COMAN
+    from poise.robot.registry import load_robot
     from poise.robot.info import robot_info
     from poise.robot.model import RobotModel
 
-    robot = RobotModel(COMAN, COMAN.compile())
+    robot = RobotModel(load_robot("coman"), load_robot("coman").compile())
     data = robot.standing_data()
     info = robot_info(robot, 0.005)
     com = data.subtree_com[robot.pelvis]

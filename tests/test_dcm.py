@@ -18,7 +18,7 @@ from poise.models import next_reference
 from poise.robot.estimator import RobotState
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
-from poise.robot.registry import robot_spec
+from poise.robot.registry import load_robot
 from poise.sim.simulator import Simulation
 
 TS = 0.005
@@ -27,7 +27,7 @@ TS = 0.005
 @lru_cache(maxsize=1)
 def coman_info() -> RobotInfo:
     """COMAN's RobotInfo at 5 ms."""
-    spec = robot_spec("coman")
+    spec = load_robot("coman")
     return robot_info(RobotModel(spec, mujoco.MjModel.from_xml_path(str(spec.model_file))), TS)
 
 

@@ -7,7 +7,7 @@ import pytest
 
 from sim_helpers import run
 
-from poise.robot.coman import COMAN
+from poise.robot.registry import load_robot
 from poise.robot.estimator import Estimator
 from poise.robot.model import RobotModel
 from poise.robot.sensors import SensorReader
@@ -56,8 +56,8 @@ def test_estimator_sees_the_push() -> None:
 
 def test_nan_reading_is_flagged_and_holds_the_last_state() -> None:
     """A NaN from the IMU is reported as a fault; the state is the last good one."""
-    model = mujoco.MjModel.from_xml_path(str(COMAN.model_file))
-    robot = RobotModel(COMAN, model)
+    model = mujoco.MjModel.from_xml_path(str(load_robot("coman").model_file))
+    robot = RobotModel(load_robot("coman"), model)
     data = robot.standing_data()
     reader = SensorReader(robot)
     estimator = Estimator(robot, 0.005)

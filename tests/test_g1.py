@@ -1,4 +1,4 @@
-"""Tests of the Unitree G1, built at load time from example-robot-data's URDF (src/poise/robot/g1.py).
+"""Tests of the Unitree G1, built at load time from example-robot-data's URDF (src/poise/robot/specs/g1.yaml).
 
 Real MuJoCo, nothing mocked (except the missing-package message). The tests that need
 the URDF skip when example-robot-data is not installed (``pip install 'poise[robots]'``):
@@ -19,25 +19,26 @@ import pytest
 
 from poise.config import build_scenario
 from poise.experiments.run import RunOutcome, run_scenario
-from poise.robot.g1 import (
-    G1,
-    G1_FT_HEIGHT_M,
-    G1_SOLE_PLANE_Z_M,
-    G1_SOLE_X_M,
-    G1_SOLE_Y_M,
-    RobotDataMissing,
-    g1_urdf,
-    load_urdf,
-)
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
-from poise.robot.registry import ROBOTS
+from poise.robot.registry import SPECS, load_robot
+from poise.robot.robot_data import RobotDataMissing, example_robot_data_dir
+from poise.robot.urdf import load_urdf
+from poise.robot.user_robot import load_robot_spec
+from poise.yaml_file import read_yaml
 
 try:
-    URDF = g1_urdf()
+    URDF = example_robot_data_dir("g1_description") / "urdf" / "g1_29dof_rev_1_0.urdf"
 except RobotDataMissing:
     URDF = None
 needs_g1 = pytest.mark.skipif(URDF is None, reason="example-robot-data not installed: pip install 'poise[robots]'")
+G1 = load_robot("g1") if URDF is not None else None
+#: The spec file's sole: the rectangle and F/T height (in the RobotSpec) and the plane below the ankle (its build).
+G1_FILE = read_yaml(SPECS / "g1.yaml")
+G1_SOLE_X_M = tuple(G1_FILE["feet"]["left"]["sole_x_m"])
+G1_SOLE_Y_M = tuple(G1_FILE["feet"]["left"]["sole_y_m"])
+G1_FT_HEIGHT_M = G1_FILE["feet"]["left"]["ft_height_m"]
+G1_SOLE_PLANE_Z_M = G1_FILE["build"]["soles"]["left"]["plane_z_m"]
 
 G = 9.81
 COMAN_MASS_KG = 31.2  # the paper's robot: its 180 N push is scaled by m_G1 / this
@@ -73,14 +74,8 @@ def box_corners(model: mujoco.MjModel, data: mujoco.MjData, geom: str) -> np.nda
 
 @cache
 def _run(key: str) -> RunOutcome:
-    """Run the scenario of these JSON fields, with the G1 registered for it."""
-    added = G1.name not in ROBOTS
-    ROBOTS.setdefault(G1.name, G1)
-    try:  # registered for the run only: scenarios validate their robot against ROBOTS
-        return run_scenario(build_scenario(json.loads(key), "test"))
-    finally:
-        if added:
-            del ROBOTS[G1.name]
+    """Run the scenario of these JSON fields."""
+    return run_scenario(build_scenario(json.loads(key), "test"))
 
 
 def run(controller: str, push: dict | None = None, duration_s: float = 5.0) -> RunOutcome:
@@ -106,7 +101,7 @@ def test_missing_package_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> Non
 
     monkeypatch.setattr(importlib.metadata, "distribution", missing)
     with pytest.raises(RobotDataMissing, match=r"pip install 'poise\[robots\]'") as error:
-        G1.model_spec()
+        load_robot_spec(SPECS / "g1.yaml")
     assert "\n" not in str(error.value)
 
 
@@ -253,11 +248,9 @@ def test_integrated_rejects_the_scaled_pelvis_push(model: mujoco.MjModel) -> Non
 def test_a_missing_example_robot_data_says_how_to_install_it_from_a_checkout(monkeypatch) -> None:  # type: ignore[no-untyped-def]
     import importlib.metadata
 
-    from poise.robot.g1 import RobotDataMissing, g1_urdf
-
     def missing(name: str):  # type: ignore[no-untyped-def]
         raise importlib.metadata.PackageNotFoundError(name)
 
     monkeypatch.setattr(importlib.metadata, "distribution", missing)
     with pytest.raises(RobotDataMissing, match=r"pip install '\.\[robots\]'"):
-        g1_urdf()
+        example_robot_data_dir("g1_description")

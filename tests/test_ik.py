@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from poise.robot.coman import COMAN
+from poise.robot.registry import load_robot
 from poise.robot.estimator import torso_angles
 from poise.robot.ik import BodyReference, LegIK, rotation_from_pitch_roll
 from poise.robot.model import RobotModel
@@ -15,7 +15,7 @@ from poise.robot.model import RobotModel
 @pytest.fixture(scope="module")
 def robot() -> RobotModel:
     """COMAN's controller model."""
-    return RobotModel(COMAN, mujoco.MjModel.from_xml_path(str(COMAN.model_file)))
+    return RobotModel(load_robot("coman"), mujoco.MjModel.from_xml_path(str(load_robot("coman").model_file)))
 
 
 def forward(robot: RobotModel, ik: LegIK, reference: BodyReference, joints: np.ndarray) -> mujoco.MjData:

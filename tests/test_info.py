@@ -7,7 +7,7 @@ from functools import lru_cache
 import mujoco
 import numpy as np
 
-from poise.robot.coman import COMAN
+from poise.robot.registry import load_robot
 from poise.robot.ik import BodyReference, LegIK
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
@@ -16,7 +16,7 @@ from poise.robot.model import RobotModel
 @lru_cache(maxsize=1)
 def coman() -> RobotModel:
     """COMAN's controller model."""
-    return RobotModel(COMAN, COMAN.compile())
+    return RobotModel(load_robot("coman"), load_robot("coman").compile())
 
 
 def com_after(robot: RobotModel, pelvis_offset: np.ndarray) -> np.ndarray:

@@ -62,13 +62,13 @@ def test_robust_strength_reaches_every_epsac_loop() -> None:
     """robust_strength 0 runs the nominal G in all four loops and 1 the rule in all four; by default
     the ZMP loops run the nominal G and the attitude loops the rule (their documented defaults)."""
     from poise.control.registry import make_controller
-    from poise.robot.coman import COMAN
+    from poise.robot.registry import load_robot
     from poise.robot.info import robot_info
     from poise.robot.model import RobotModel
     from poise.robot.estimator import Estimator
     from poise.robot.sensors import SensorReader
 
-    robot = RobotModel(COMAN, COMAN.compile())
+    robot = RobotModel(load_robot("coman"), load_robot("coman").compile())
     info = robot_info(robot, 0.005)
     state = Estimator(robot, 0.005).reset(SensorReader(robot).read(robot.standing_data()))
     for strength, nominal in ((0.0, [True] * 4), (1.0, [False] * 4), (None, [True, True, False, False])):

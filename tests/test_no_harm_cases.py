@@ -10,7 +10,7 @@ import pytest
 
 from sim_helpers import run
 
-from poise.robot.g1 import RobotDataMissing, g1_urdf
+from poise.robot.robot_data import RobotDataMissing, example_robot_data_dir
 
 #: (controller, push): the push the open loop survives and the controller once fell under.
 CASES = [
@@ -38,7 +38,7 @@ def test_the_g1s_trunk_does_not_roll_it_over_where_it_stands() -> None:
     """The G1 pushed sideways at the neck with 200 N for 0.1 s (12.7 N·s; the standing G1 survives 13.9): I and
     the attitude controller stay up (their trunks once braked or rolled so that they fell)."""
     try:
-        g1_urdf()
+        example_robot_data_dir("g1_description")
     except RobotDataMissing:
         pytest.skip("example-robot-data not installed: pip install 'poise[robots]'")
     push = {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from poise.robot.coman import COMAN
+from poise.robot.registry import load_robot
 from poise.robot.model import RobotModel
 from sim_helpers import run
 
@@ -28,7 +28,7 @@ def test_spikes_are_faults_and_never_reach_a_joint(controller: str, actuation: s
     assert result.fault_samples == int(log["sensor_fault"].sum()) == 10  # every spiked sample, no other
     targets = log["joint_targets_rad"]
     assert np.isfinite(targets).all()
-    joint_range = RobotModel(COMAN, COMAN.compile()).joint_range
+    joint_range = RobotModel(load_robot("coman"), load_robot("coman").compile()).joint_range
     assert ((targets >= joint_range[:, 0]) & (targets <= joint_range[:, 1])).all()
 
 

@@ -38,13 +38,13 @@ def test_robust_mode_is_refused_on_one_line(fields: dict, expected: str, tmp_pat
 
 def _loops(mode: str | None, strength: float | None = None) -> list:  # type: ignore[type-arg]
     """The four EPSAC loops of the integrated controller built for ``mode``, started on COMAN."""
-    from poise.robot.coman import COMAN
+    from poise.robot.registry import load_robot
     from poise.robot.estimator import Estimator
     from poise.robot.info import robot_info
     from poise.robot.model import RobotModel
     from poise.robot.sensors import SensorReader
 
-    robot = RobotModel(COMAN, COMAN.compile())
+    robot = RobotModel(load_robot("coman"), load_robot("coman").compile())
     state = Estimator(robot, 0.005).reset(SensorReader(robot).read(robot.standing_data()))
     controller = make_controller("integrated", strength, mode)
     controller.reset(state, robot_info(robot, 0.005))

@@ -1,8 +1,7 @@
-"""Tests of users' robot spec files (src/poise/robot/user_robot.py) on real models."""
+"""Tests of robot spec files (src/poise/robot/user_robot.py) on real models."""
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import mujoco
@@ -12,26 +11,16 @@ import yaml
 
 from poise.config import ConfigError, build_scenario
 from poise.experiments.run import run_scenario
-from poise.robot.coman import COMAN
-from poise.robot.g1 import G1, RobotDataMissing, g1_urdf
-from poise.robot.registry import ROBOTS
+from poise.robot.registry import SPECS, load_robot
 from poise.robot.spec import SpecError
 from poise.robot.user_robot import load_robot_spec, servo_problems
 
-REPO = Path(__file__).resolve().parent.parent
-COMAN_FILE = REPO / "examples" / "coman_mjcf.yaml"
-G1_FILE = REPO / "examples" / "g1_urdf.yaml"
-COMAN_XML = REPO / "src" / "poise" / "robot" / "assets" / "coman.xml"
-
-try:
-    g1_urdf()
-    HAVE_G1 = True
-except RobotDataMissing:
-    HAVE_G1 = False
+COMAN_FILE = SPECS / "coman.yaml"
+COMAN_XML = SPECS.parent / "assets" / "coman.xml"
 
 
 def coman_fields() -> dict:
-    """The COMAN example's fields, its model path made absolute."""
+    """The built-in COMAN spec file's fields, its model path made absolute."""
     fields = yaml.safe_load(COMAN_FILE.read_text())
     fields["model"] = str(COMAN_XML)
     return fields
@@ -112,51 +101,24 @@ def test_names_the_model_lacks_are_listed(tmp_path: Path) -> None:
 def test_non_position_actuators_are_refused() -> None:
     """An actuator that is not a position servo, and a leg joint left without one, are named."""
     model = mujoco.MjModel.from_xml_path(str(COMAN_XML))
-    assert servo_problems(model, COMAN) == []
+    coman = load_robot("coman")
+    assert servo_problems(model, coman) == []
     model.actuator_biasprm[model.actuator("LKneeSag").id, 1] = 0.0  # a plain gain: not a servo
-    problems = servo_problems(model, COMAN)
+    problems = servo_problems(model, coman)
     assert "actuator 'LKneeSag' is not a <position> servo (kp > 0) on a joint" in problems
     assert "feet.left.leg_joints: 'LKneeSag' has no position servo" in problems
 
 
-def test_coman_mjcf_spec_reproduces_coman_and_stands() -> None:
-    """The example spec of COMAN's own MJCF gives COMAN's spec (masses from the model) and stands 3 s."""
-    spec = load_robot_spec(COMAN_FILE)
-    for f in dataclasses.fields(COMAN):
-        if f.name in ("upper_mass_kg", "lower_mass_kg"):
-            assert getattr(spec, f.name) == pytest.approx(getattr(COMAN, f.name), abs=1e-6)
-        elif f.name == "model_file":  # the repo's copy, or the installed package's: the same model
-            assert spec.model_file.read_bytes() == COMAN.model_file.read_bytes()
-        else:
-            assert getattr(spec, f.name) == getattr(COMAN, f.name), f.name
-    model = spec.compile()
-    COMAN.check(model)
-    spec.check(model)
-    user = dataclasses.replace(spec, name="coman-user")
-    ROBOTS[user.name] = user
-    try:
-        outcome = run_scenario(build_scenario({"robot": user.name, "controller": "open-loop", "duration_s": 3.0},
-                                              "test"))
-    finally:
-        del ROBOTS[user.name]
+def test_a_spec_file_elsewhere_is_a_scenario_robot(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """COMAN's spec copied to a user's folder and named by a relative path: the scenario stores it
+    absolute, loads the built-in's spec from it, and the robot stands 3 s open loop."""
+    spec_file = write(tmp_path, coman_fields())
+    monkeypatch.chdir(tmp_path)
+    scenario = build_scenario({"robot": "robot.yaml", "controller": "open-loop", "duration_s": 3.0}, "test")
+    assert scenario.robot == str(spec_file.resolve())
+    assert load_robot(scenario.robot) == load_robot("coman")
+    monkeypatch.chdir(Path(__file__).parent)  # the stored path holds from anywhere
+    outcome = run_scenario(scenario)
     assert not outcome.result.fell
     com = outcome.result.log["com_true_m"]
     assert np.abs(com - com[0]).max() < 2e-3
-
-
-@pytest.mark.skipif(not HAVE_G1, reason="example-robot-data not installed: pip install 'poise[robots]'")
-def test_g1_urdf_spec_builds_the_builtin_g1() -> None:
-    """The example URDF spec file goes through the G1 builder's code path: the same model as poise's g1."""
-    spec = load_robot_spec(G1_FILE)
-    assert spec.name == "g1-urdf" and spec.model_file is None and spec.builder is not None
-    for f in dataclasses.fields(G1):
-        if f.name in ("upper_mass_kg", "lower_mass_kg"):
-            assert getattr(spec, f.name) == pytest.approx(getattr(G1, f.name), abs=1e-4)
-        elif f.name not in ("name", "builder"):
-            assert getattr(spec, f.name) == getattr(G1, f.name), f.name
-    mine, builtin = spec.compile(), G1.compile()
-    spec.check(mine)
-    for attribute in ("key_qpos", "key_ctrl", "actuator_gainprm", "actuator_biasprm", "actuator_forcerange",
-                      "dof_armature", "body_mass", "geom_size", "site_pos"):
-        assert np.array_equal(getattr(mine, attribute), getattr(builtin, attribute)), attribute
-

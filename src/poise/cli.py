@@ -90,14 +90,16 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 def _scenario_from_args(args: argparse.Namespace):  # type: ignore[no-untyped-def]
     """The scenario file (if any) with the flags laid over it, validated."""
     from poise.config import (BallConfig, PushConfig, build_scenario, load_yaml, parse_ball_flag,
-                              parse_push_flag, validate_section)
+                              parse_push_flag, registered_name, validate_section)
 
     fields: dict = {}
     source = "scenario"
     if args.scenario is not None:
         fields = dict(load_yaml(Path(args.scenario)))
         source = str(args.scenario)
-    for flag, key in (("robot", "robot"), ("controller", "controller"), ("duration", "duration_s"), ("seed", "seed"),
+    if args.robot is not None:
+        fields["robot"] = registered_name(args.robot, "robot", "--robot")
+    for flag, key in (("controller", "controller"), ("duration", "duration_s"), ("seed", "seed"),
                       ("actuation", "actuation")):
         value = getattr(args, flag)
         if value is not None:
@@ -146,8 +148,10 @@ def _video_path(text: str | None) -> Path | None:
 def _cmd_run(args: argparse.Namespace) -> int:
     from poise.experiments.run import metrics_record, run_scenario, write_run
     from poise.io import check_output_dir
+    from poise.robot.registry import load_robot
 
     scenario = _scenario_from_args(args)
+    load_robot(scenario.robot)  # a spec file's problems before any output
     out = check_output_dir(args.out) if args.out is not None else None
     video = _video_path(args.video)
     if args.view and not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
@@ -252,7 +256,10 @@ def _cmd_capacity(args: argparse.Namespace) -> int:
     from poise.experiments.capacity import CapacitySettings, capacity_map, write_capacity
     from poise.io import check_output_dir
 
-    registered_name(args.robot, "robot", "--robot")
+    from poise.robot.registry import load_robot
+
+    robot = registered_name(args.robot, "robot", "--robot")  # a spec file: its absolute path, for the workers
+    load_robot(robot)  # a spec file's problems before any run
     controllers = [c.strip() for c in args.controller.split(",") if c.strip()]
     if not controllers:
         raise UsageError("--controller: name at least one controller")
@@ -282,11 +289,11 @@ def _cmd_capacity(args: argparse.Namespace) -> int:
         from poise.sim.disturbances import resolve_point
         from poise.sim.simulator import build_models
 
-        robot = build_models(build_scenario({"robot": args.robot}, "--robot"))[1]
-        resolve_point(robot.model, robot.spec, args.body, "--body")
+        controller_robot = build_models(build_scenario({"robot": robot}, "--robot"))[1]
+        resolve_point(controller_robot.model, controller_robot.spec, args.body, "--body")
     progress = _Progress("capacity", len(controllers) * args.directions, "direction")
     try:
-        result = capacity_map(args.robot, controllers, args.directions, settings, args.workers, progress)
+        result = capacity_map(robot, controllers, args.directions, settings, args.workers, progress)
     finally:
         progress.close()
     write_capacity(result, out)
@@ -306,9 +313,9 @@ def _cmd_describe(args: argparse.Namespace) -> int:
     from poise.config import registered_name
     from poise.robot.info import robot_info
     from poise.robot.model import RobotModel
-    from poise.robot.registry import robot_spec
+    from poise.robot.registry import load_robot
 
-    spec = robot_spec(registered_name(args.robot, "robot", "--robot"))
+    spec = load_robot(registered_name(args.robot, "robot", "--robot"))
     robot = RobotModel(spec, spec.compile())
     info = robot_info(robot, 0.005)
     model = robot.model
@@ -345,6 +352,10 @@ def _cmd_describe(args: argparse.Namespace) -> int:
     return 0
 
 
+#: The help of every --robot flag.
+_ROBOT_HELP = "a built-in robot (coman, g1) or a robot spec file (docs/adding-a-robot.md); default: coman"
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every sub-command."""
     parser = OneLineParser(prog="poise", description="Humanoid standing balance with robust EPSAC, simulated in MuJoCo.")
@@ -357,7 +368,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = commands.add_parser("run", help="simulate one scenario")
     run.add_argument("scenario", nargs="?", help="scenario YAML file (flags override its fields)")
-    run.add_argument("--robot", help="robot name (default: coman)")
+    run.add_argument("--robot", metavar="NAME|SPEC.yaml", help=_ROBOT_HELP)
     run.add_argument("--controller", help="controller name (default: open-loop)")
     run.add_argument("--push", metavar="PEAK_N,DURATION_S[,shape=half-sine|constant][,body=NAME][,at=T_S][,direction=DEG]")
     run.add_argument("--ball", metavar="MASS_KG,SPEED_M_S[,at=T_S][,direction=DEG][,body=NAME]")
@@ -383,7 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_sweep_parser(commands)
 
     capacity = commands.add_parser("capacity", help="the largest recovered push in every direction")
-    capacity.add_argument("--robot", default="coman", help="robot name (default: coman)")
+    capacity.add_argument("--robot", default="coman", metavar="NAME|SPEC.yaml", help=_ROBOT_HELP)
     capacity.add_argument("--controller", default="integrated", help="controller name(s), comma separated")
     capacity.add_argument("--directions", type=int, default=16, help="number of directions (default: 16)")
     capacity.add_argument("--profile", choices=("half-sine", "constant"), default="half-sine",
@@ -398,7 +409,7 @@ def build_parser() -> argparse.ArgumentParser:
     capacity.set_defaults(handler=_cmd_capacity)
 
     describe = commands.add_parser("describe", help="the robot model as the controllers see it")
-    describe.add_argument("--robot", default="coman", help="robot name (default: coman)")
+    describe.add_argument("--robot", default="coman", metavar="NAME|SPEC.yaml", help=_ROBOT_HELP)
     describe.add_argument("--json", action="store_true", help="print one JSON object")
     describe.set_defaults(handler=_cmd_describe)
     return parser

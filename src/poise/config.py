@@ -128,27 +128,26 @@ class BallConfig(_Strict):
     radius_m: Real = Field(default=0.06, gt=0.005, le=0.5, description="ball radius (m)")
 
 
-def _registry(what: Literal["robot", "controller"]) -> dict:
-    """The registered robots or controllers, by name."""
+def _registered(name: str, what: Literal["robot", "controller"]) -> str:
+    """A controller's ``name`` if one is registered; a robot as a scenario stores it
+    (:func:`poise.robot.registry.robot_reference`: a built-in's name, a spec file's absolute path);
+    else a ValueError listing the valid ones."""
     if what == "robot":
-        from poise.robot.registry import ROBOTS
+        from poise.robot.registry import UnknownRobot, robot_reference
 
-        return ROBOTS
+        try:
+            return robot_reference(name)
+        except UnknownRobot as error:
+            raise ValueError(error.reason) from None
     from poise.control.registry import CONTROLLERS
 
-    return CONTROLLERS
-
-
-def _registered(name: str, what: Literal["robot", "controller"]) -> str:
-    """``name`` if a robot (controller) of that name is registered; else a ValueError listing them."""
-    registry = _registry(what)
-    if name not in registry:
-        raise ValueError(f"unknown {what} {quote(name)}; available: {', '.join(registry)}")
+    if name not in CONTROLLERS:
+        raise ValueError(f"unknown {what} {quote(name)}; available: {', '.join(CONTROLLERS)}")
     return name
 
 
 def registered_name(name: str, what: Literal["robot", "controller"], flag: str) -> str:
-    """``name`` if registered; else a one-line :class:`ConfigError` naming ``flag`` (``--robot``)."""
+    """:func:`_registered`'s answer; else a one-line :class:`ConfigError` naming ``flag`` (``--robot``)."""
     try:
         return _registered(name, what)
     except ValueError as error:
@@ -203,7 +202,8 @@ class Scenario(_Strict):
 
     name: str = "run"
     description: str = ""
-    robot: str = "coman"
+    robot: str = Field(default="coman", description="a built-in robot's name or a robot spec file's path;"
+                                                    " stored as the file's absolute path")
     controller: str = "open-loop"
     duration_s: Real = Field(default=5.0, gt=0, le=600, description="simulated time (s)")
     physics_dt_s: Real = Field(default=0.001, gt=0, le=0.005, description="physics time step (s)")

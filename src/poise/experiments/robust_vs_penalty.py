@@ -86,9 +86,9 @@ def loop_table(robot: str = "coman", ts: float = 0.005) -> dict[str, object]:
     from poise.models import cart_table_model, double_integrator_model
     from poise.robot.info import robot_info
     from poise.robot.model import RobotModel
-    from poise.robot.registry import robot_spec
+    from poise.robot.registry import load_robot
 
-    spec = robot_spec(robot)
+    spec = load_robot(robot)
     height = robot_info(RobotModel(spec, spec.compile()), ts).com_height_m
 
     def zmp(params):  # type: ignore[no-untyped-def]

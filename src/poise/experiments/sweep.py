@@ -5,7 +5,10 @@ A sweep file is a YAML mapping of
 - fixed scenario fields, laid under every run: ``robot``, ``duration_s``
   (or ``duration``), ``push``, ``ball``, ``mismatch``, ``sensors``, ``seed``,
   … (any field of :class:`poise.config.Scenario`); ``controller`` or
-  ``controllers`` (a list: one more grid axis, the outermost);
+  ``controllers`` (a list: one more grid axis, the outermost). ``robot`` (a
+  field or a grid axis) is a built-in robot's name or a robot spec file's
+  path, relative to the working directory; the runs carry the file's absolute
+  path, and each Dask worker loads the file from it;
 - ``grid``: parameter → list of values; the sweep runs their product. A
   parameter is a dotted path into the scenario (``push.peak_n``,
   ``push.direction_deg``, ``push.body``, ``ball.mass_kg``,
@@ -313,7 +316,7 @@ def _draw(rng_seed: int, path: str, spec: UniformDraw | list[Any], draws: int, w
 
 def _check_bodies(runs: Iterable[PlannedRun], source: str) -> None:
     """Look up every push and ball body on its robot (once per robot and name)."""
-    from poise.robot.registry import robot_spec
+    from poise.robot.registry import load_robot
     from poise.sim.disturbances import UnknownPushPoint, resolve_point
 
     models: dict[str, tuple[object, object]] = {}
@@ -326,7 +329,7 @@ def _check_bodies(runs: Iterable[PlannedRun], source: str) -> None:
                 continue
             seen.add((sc.robot, section, disturbance.body))
             if sc.robot not in models:
-                spec = robot_spec(sc.robot)
+                spec = load_robot(sc.robot)
                 models[sc.robot] = (spec.compile(), spec)
             model, spec = models[sc.robot]
             try:

@@ -1,5 +1,8 @@
-"""Users' robots: a YAML spec file that makes a RobotSpec from an MJCF or a URDF.
+"""Robot spec files: the YAML that makes a RobotSpec from an MJCF or a URDF.
 
+Every robot is one: the built-in ``coman`` and ``g1`` (``poise/robot/specs/``)
+as much as a user's, all read by :func:`load_robot_spec` (through
+:func:`poise.robot.registry.load_robot`, which also takes a built-in's name).
 The file names what poise needs (the fields of :class:`~poise.robot.spec.RobotSpec`)
 and points at the model, relative to the file::
 
@@ -14,8 +17,9 @@ and points at the model, relative to the file::
 An MJCF is used as it is: it must already have what poise needs (a floor,
 a free joint, position servos, the IMU and F/T sensors, the keyframe; see
 docs/adding-a-robot.md). A URDF has none of that; ``build`` says where to put
-it, and :func:`poise.robot.g1.outfit`, the code that builds the G1, adds it
-under the names the file gives. Either way the model is compiled once here and
+it, and :func:`poise.robot.outfit.outfit` adds it under the names the file
+gives (a URDF read by :func:`poise.robot.urdf.load_urdf`, its meshes resolved
+as it gives them). Either way the model is compiled once here and
 :meth:`RobotSpec.check` lists, on one line, whatever it still lacks.
 
 Errors are one line: a malformed file names every missing or wrong field
@@ -36,8 +40,11 @@ import mujoco
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from poise.config import ConfigError, load_yaml
-from poise.robot.g1 import Drive, Outfit, SoleBuild, StandBuild, example_robot_data_dir, load_urdf, outfit
+from poise.robot.outfit import Drive, Outfit, SoleBuild, outfit
+from poise.robot.robot_data import example_robot_data_dir
 from poise.robot.spec import FootSpec, PushPoint, RobotSpec, SpecError
+from poise.robot.stand import StandBuild
+from poise.robot.urdf import load_urdf
 
 #: ``model: example-robot-data:<robot>/<path>`` resolves inside the installed example-robot-data.
 ERD_PREFIX = "example-robot-data:"
@@ -114,7 +121,7 @@ class DriveFields(_Strict):
 
 
 class SoleFields(_Strict):
-    """Where poise puts a foot's sole (see :class:`~poise.robot.g1.SoleBuild`)."""
+    """Where poise puts a foot's sole (see :class:`~poise.robot.outfit.SoleBuild`)."""
 
     ankle_body: str
     plane_z_m: float = Field(le=0, description="sole plane in the ankle body's frame (m, below: negative)")
@@ -131,7 +138,7 @@ class SolesFields(_Strict):
 
 
 class StandFields(_Strict):
-    """The keyframe to solve (see :class:`~poise.robot.g1.StandBuild`)."""
+    """The keyframe to solve (see :class:`~poise.robot.stand.StandBuild`)."""
 
     com_height_m: float = Field(gt=0, le=3)
     posture: dict[str, float] = Field(default_factory=dict)
@@ -140,7 +147,7 @@ class StandFields(_Strict):
 
 
 class BuildFields(_Strict):
-    """What poise adds to the model (see :class:`~poise.robot.g1.Outfit`)."""
+    """What poise adds to the model (see :class:`~poise.robot.outfit.Outfit`)."""
 
     drives: list[DriveFields] = Field(min_length=1)
     soles: SolesFields
@@ -169,7 +176,9 @@ class RobotFile(_Strict):
 
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
     model: str = Field(min_length=1, description="MJCF (.xml) or URDF (.urdf), relative to the spec file")
-    meshdir: str | None = Field(default=None, description="URDF: where its meshes are (default ../meshes)")
+    meshdir: str | None = Field(default=None, description="URDF: where relative mesh paths start (default: its folder)")
+    packages: dict[str, str] = Field(default_factory=dict,
+                                     description="URDF: package name → folder, for package:// mesh paths")
     keyframe: str = "stand"
     pelvis_body: str
     torso_body: str
@@ -213,8 +222,9 @@ def resolve_model_path(model: str, base: Path) -> Path:
     return path if path.is_absolute() else (base / path)
 
 
-def _build_from_urdf(urdf: Path, meshdir: Path | None, robot: RobotSpec, build: Outfit) -> mujoco.MjSpec:
-    return outfit(load_urdf(urdf, meshdir), robot, build)
+def _build_from_urdf(urdf: Path, packages: dict[str, Path], meshdir: Path | None, robot: RobotSpec,
+                     build: Outfit) -> mujoco.MjSpec:
+    return outfit(load_urdf(urdf, packages, meshdir), robot, build)
 
 
 def _build_from_mjcf(mjcf: Path, robot: RobotSpec, build: Outfit) -> mujoco.MjSpec:
@@ -294,7 +304,8 @@ def load_robot_spec(path: Path | str) -> RobotSpec:
         build = fields.build.outfit()
         if is_urdf:
             meshdir = None if fields.meshdir is None else resolve_model_path(fields.meshdir, base).resolve()
-            builder = functools.partial(_build_from_urdf, model_path, meshdir, robot, build)
+            packages = {name: resolve_model_path(folder, base).resolve() for name, folder in fields.packages.items()}
+            builder = functools.partial(_build_from_urdf, model_path, packages, meshdir, robot, build)
         else:
             builder = functools.partial(_build_from_mjcf, model_path, robot, build)
         robot = dataclasses.replace(robot, builder=builder)

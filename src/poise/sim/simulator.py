@@ -43,7 +43,7 @@ from poise.robot.ik import LegIK
 from poise.robot.info import robot_info
 from poise.robot.limits import Limits
 from poise.robot.model import RobotModel
-from poise.robot.registry import robot_spec
+from poise.robot.registry import load_robot
 from poise.robot.sensors import SensorReader
 from poise.robot.target_guard import TargetGuard
 from poise.sim.disturbances import Ball, Push, add_ball, resolve_point
@@ -89,7 +89,7 @@ class RunResult:
 
 def build_models(scenario: Scenario) -> tuple[RobotModel, RobotModel]:
     """(simulated robot with any ball, the controller's model of the robot)."""
-    spec = robot_spec(scenario.robot)
+    spec = load_robot(scenario.robot)
     model_spec = spec.model_spec()
     model_spec.option.timestep = scenario.physics_dt_s
     if scenario.ball is not None:
