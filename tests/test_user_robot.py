@@ -98,15 +98,35 @@ def test_names_the_model_lacks_are_listed(tmp_path: Path) -> None:
     assert "imu_gyro_sensor 'gyro' not in the model" in message
 
 
+def test_joints_that_are_not_the_chains_are_refused(tmp_path: Path) -> None:
+    """Leg joints out of chain order, a waist missing a joint and a leg root in no leg are each named,
+    with the chain the model has."""
+    fields = coman_fields()
+    left = fields["feet"]["left"]["leg_joints"]
+    fields["feet"]["left"]["leg_joints"] = [left[1], left[0], *left[2:]]
+    fields["waist_joints"] = ["WaistLat", "WaistSag"]
+    fields["leg_root_bodies"] = ["LHipMot", "DWYTorso"]
+    with pytest.raises(SpecError) as error:
+        load_robot_spec(write(tmp_path, fields))
+    message = one_line(error)
+    assert ("feet.left.leg_joints must be the joints from the pelvis to the sole, hip first: [LHipSag, LHipLat,"
+            " LHipYaw, LKneeSag, LAnkLat, LAnkSag] (got [LHipLat, LHipSag,") in message
+    assert "waist_joints must be the joints from the pelvis to the torso, pelvis side first: [WaistLat, WaistSag," \
+           " WaistYaw] (got [WaistLat, WaistSag])" in message
+    assert "leg_root_bodies: name one body of the right leg" in message
+
+
 def test_non_position_actuators_are_refused() -> None:
-    """An actuator that is not a position servo, and a leg joint left without one, are named."""
+    """An actuator that is not a position servo, and a leg or waist joint left without one, are named."""
     model = mujoco.MjModel.from_xml_path(str(COMAN_XML))
     coman = load_robot("coman")
     assert servo_problems(model, coman) == []
-    model.actuator_biasprm[model.actuator("LKneeSag").id, 1] = 0.0  # a plain gain: not a servo
+    for joint in ("LKneeSag", "WaistSag"):
+        model.actuator_biasprm[model.actuator(joint).id, 1] = 0.0  # a plain gain: not a servo
     problems = servo_problems(model, coman)
     assert "actuator 'LKneeSag' is not a <position> servo (kp > 0) on a joint" in problems
     assert "feet.left.leg_joints: 'LKneeSag' has no position servo" in problems
+    assert "waist_joints: 'WaistSag' has no position servo" in problems
 
 
 def test_a_spec_file_elsewhere_is_a_scenario_robot(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

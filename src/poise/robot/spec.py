@@ -72,7 +72,7 @@ class RobotSpec:
         imu_site: the pelvis IMU's site; orientation and gyro are in its frame.
         imu_quat_sensor, imu_gyro_sensor, imu_acc_sensor: its sensors.
         feet: left then right.
-        waist_joints: joints between pelvis and torso.
+        waist_joints: the joints from the pelvis to the torso, pelvis side first (any number, none included).
         leg_root_bodies: the first body of each leg (its subtree is the leg).
         upper_mass_kg, lower_mass_kg: the documented mass split
             (upper: torso, arms, head; lower: pelvis and legs).
@@ -148,8 +148,60 @@ class RobotSpec:
             need(site, point.site, f"push_points.{name}.site")
         if self.default_push_point not in self.push_points:
             need(body, self.default_push_point, "default_push_point")
+        if not problems:  # every name is there: check how the joints connect them
+            problems = self._layout_problems(model)
         if problems:
             raise SpecError(f"robot '{self.name}': " + "; ".join(problems))
+
+    def _layout_problems(self, model: mujoco.MjModel) -> list[str]:
+        """Where the named joints are not the chains poise assumes: each foot's ``leg_joints`` must be
+        the six hinges from the pelvis to its sole, hip first; ``waist_joints`` the hinges from the
+        pelvis to the torso (any number, none for a torso rigid on the pelvis), pelvis side first; each
+        leg root on one foot's chain. Any order of joint axes along a chain is accepted."""
+        body = mujoco.mjtObj.mjOBJ_BODY
+        pelvis = mujoco.mj_name2id(model, body, self.pelvis_body)
+        problems = []
+
+        def chain(name: str) -> tuple[list[int], list[str]] | None:
+            """(bodies, joint names) from below the pelvis down to body ``name``; None if not below it."""
+            b, bodies, joints = mujoco.mj_name2id(model, body, name), [], []
+            while b != pelvis:
+                if b == 0:
+                    return None
+                bodies.append(b)
+                joints += [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, int(model.body_jntadr[b]) + k)
+                           for k in reversed(range(model.body_jntnum[b]))]
+                b = int(model.body_parentid[b])
+            return bodies[::-1], joints[::-1]
+
+        def hinges(names: tuple[str, ...], what: str) -> None:
+            hinge = mujoco.mjtJoint.mjJNT_HINGE
+            problems.extend(f"{what}: '{j}' is not a hinge" for j in names
+                            if model.jnt_type[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j)] != hinge)
+
+        roots = {mujoco.mj_name2id(model, body, b): b for b in self.leg_root_bodies}
+        for foot in self.feet:
+            found = chain(foot.sole_body)
+            what = f"feet.{foot.name}.leg_joints"
+            if found is None:
+                problems.append(f"feet.{foot.name}.sole_body '{foot.sole_body}' is not below pelvis_body")
+                continue
+            bodies, joints = found
+            if tuple(joints) != foot.leg_joints:
+                problems.append(f"{what} must be the joints from the pelvis to the sole, hip first: "
+                                f"[{', '.join(joints)}] (got [{', '.join(foot.leg_joints)}])")
+            hinges(foot.leg_joints, what)
+            if len(roots.keys() & set(bodies)) != 1:
+                problems.append(f"leg_root_bodies: name one body of the {foot.name} leg (its first, below the pelvis)"
+                                f" (got {', '.join(self.leg_root_bodies)})")
+        found = chain(self.torso_body)
+        if found is None:
+            problems.append(f"torso_body '{self.torso_body}' is not below pelvis_body")
+        elif tuple(found[1]) != self.waist_joints:
+            problems.append(f"waist_joints must be the joints from the pelvis to the torso, pelvis side first: "
+                            f"[{', '.join(found[1])}] (got [{', '.join(self.waist_joints)}])")
+        hinges(self.waist_joints, "waist_joints")
+        return problems
 
     def actuated_joints(self, model: mujoco.MjModel) -> list[str]:
         """Names of the joints driven by actuators, in actuator order."""

@@ -246,7 +246,7 @@ def _mass_split(model: mujoco.MjModel, robot: RobotSpec) -> tuple[float, float]:
 
 def servo_problems(model: mujoco.MjModel, robot: RobotSpec) -> list[str]:
     """What poise's servo command and IK would refuse: an actuator that is not a
-    position servo on a joint, a leg joint without one."""
+    position servo on a joint, a leg or waist joint without one."""
     problems, actuated = [], set()
     for a in range(model.nu):
         kp = model.actuator_gainprm[a, 0]
@@ -255,9 +255,10 @@ def servo_problems(model: mujoco.MjModel, robot: RobotSpec) -> list[str]:
             problems.append(f"actuator '{name}' is not a <position> servo (kp > 0) on a joint")
         else:
             actuated.add(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, int(model.actuator_trnid[a, 0])))
-    for foot in robot.feet:
-        problems += [f"feet.{foot.name}.leg_joints: '{j}' has no position servo"
-                     for j in foot.leg_joints if j not in actuated]
+    chains = [*((f"feet.{foot.name}.leg_joints", foot.leg_joints) for foot in robot.feet),
+              ("waist_joints", robot.waist_joints)]
+    for what, joints in chains:
+        problems += [f"{what}: '{j}' has no position servo" for j in joints if j not in actuated]
     return problems
 
 
