@@ -255,7 +255,6 @@ def _cmd_capacity(args: argparse.Namespace) -> int:
     from poise.config import registered_name
     from poise.experiments.capacity import CapacitySettings, capacity_map, write_capacity
     from poise.io import check_output_dir
-
     from poise.robot.registry import load_robot
 
     robot = registered_name(args.robot, "robot", "--robot")  # a spec file: its absolute path, for the workers
