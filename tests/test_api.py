@@ -111,7 +111,7 @@ def test_the_stabilizers_and_the_epsac_core_import_without_mujoco() -> None:
 
 def test_poise_exports_the_user_api() -> None:
     for name in ("Scenario", "Simulator", "BalancePipeline", "run", "make_controller", "register_controller",
-                 "PoiseError", "Stabilizer", "RobotState", "BodyReference", "RobotInfo"):
+                 "load_robot", "PoiseError", "Stabilizer", "RobotState", "BodyReference", "RobotInfo"):
         assert name in poise.__all__ and getattr(poise, name) is not None
     with pytest.raises(AttributeError, match="no attribute 'Simulation'"):
         poise.Simulation  # noqa: B018 - the old name is gone

@@ -6,8 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from poise.robot.coman import COMAN
 from poise.robot.ik import LegIK
+from poise.robot.registry import load_robot
 from poise.robot.model import RobotModel
 from poise.rotations import rotation_from_pitch_roll, torso_angles
 from poise.types import BodyReference
@@ -16,7 +16,7 @@ from poise.types import BodyReference
 @pytest.fixture(scope="module")
 def robot() -> RobotModel:
     """COMAN's controller model."""
-    return RobotModel(COMAN, mujoco.MjModel.from_xml_path(str(COMAN.model_file)))
+    return RobotModel(load_robot("coman"), mujoco.MjModel.from_xml_path(str(load_robot("coman").model_file)))
 
 
 def forward(robot: RobotModel, ik: LegIK, reference: BodyReference, joints: np.ndarray) -> mujoco.MjData:

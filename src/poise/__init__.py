@@ -33,6 +33,7 @@ _EXPORTS = {
     "Stabilizer": "poise.control.base",
     "make_controller": "poise.control.registry",
     "register_controller": "poise.control.registry",
+    "load_robot": "poise.robot.registry",
     "PoiseError": "poise.errors",
     "ConfigError": "poise.errors",
     "SpecError": "poise.errors",
