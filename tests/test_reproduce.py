@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 
 from poise.config import ConfigError, build_scenario, load_yaml
-from poise.experiments.reproduce import FIGURES, PAPER_NUMBERS, SCENARIOS, plan, scenario_file
+from poise.experiments.paper import FIGURES, PAPER_NUMBERS
+from poise.experiments.reproduce import SCENARIOS, plan, scenario_file
 
 SHIPPED = sorted(Path(str(SCENARIOS)).glob("*.yaml"))
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from poise.experiments.metrics import along
+from poise.experiments.paper import FIGURES
 from poise.experiments.plots import _pyplot, overlay_figure, shade_disturbance
 from poise.io import atomic_output
 
@@ -45,8 +46,6 @@ def zmp_figure(results, path: Path, title: str) -> None:  # type: ignore[no-unty
 
 def figure_files(reproduction, out_dir: Path, video: bool) -> list[Path]:  # type: ignore[no-untyped-def]
     """Write every figure of the reproduction into ``out_dir/figures``; returns the paths."""
-    from poise.experiments.reproduce import FIGURES
-
     folder = Path(out_dir) / "figures"
     folder.mkdir(parents=True, exist_ok=True)
     written = []

@@ -13,6 +13,8 @@ from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
 
+from poise.experiments.paper import FIGURES
+from poise.experiments.summary import summary_lines
 from poise.io import atomic_output
 
 _STYLE = """
@@ -119,8 +121,6 @@ def _versions() -> str:
 
 def _limits_table(reproduction) -> str:  # type: ignore[no-untyped-def]
     """Each disturbance against the ankle strategy's capture-point bound in its direction."""
-    from poise.experiments.reproduce import FIGURES
-
     rows, seen = [], set()
     for figure in FIGURES:
         outcome = next((o for (f, _), o in reproduction.outcomes.items() if f == figure.key), None)
@@ -180,11 +180,13 @@ def _parameters() -> str:
     return "<ul>" + "".join(blocks) + "</ul>"
 
 
-def write_report(reproduction, out_dir: Path, quick: bool, files: list[Path]) -> Path:  # type: ignore[no-untyped-def]
-    """Write ``out_dir/report.html`` atomically and return its path."""
-    from poise.experiments.reproduce import FIGURES, results_document
-    from poise.experiments.summary import summary_lines
+def write_report(reproduction, document: dict[str, object], out_dir: Path, quick: bool,  # type: ignore[no-untyped-def]
+                 files: list[Path]) -> Path:
+    """Write ``out_dir/report.html`` atomically and return its path.
 
+    ``document`` is the reproduction's ``results.json``
+    (:func:`poise.experiments.reproduce.results_document`): the report says what it says.
+    """
     out_dir = Path(out_dir)
     figures = out_dir / "figures"
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>poise: reproduction</title>"
@@ -198,7 +200,6 @@ def write_report(reproduction, out_dir: Path, quick: bool, files: list[Path]) ->
     if quick:
         parts.append("<p class=note>A <b>quick</b> run: the paper's figures only, 3.5 s of simulation each.</p>")
 
-    document = results_document(reproduction, quick)
     parts.append("<h2>What the runs show</h2><ul>" + "".join(
         f"<li>{html.escape(line)}</li>" for line in summary_lines(document)) + "</ul>")
     parts.append("<h2>The paper's numbers beside ours</h2><table><tr><th>quantity</th><th>paper</th>"

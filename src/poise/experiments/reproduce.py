@@ -1,7 +1,7 @@
 """`poise reproduce`: the seed paper's experiments on poise's COMAN, beside the paper's numbers.
 
-The plan is a list of figures; each figure runs one shipped scenario with a
-set of controllers. Runs are independent and spread over processes; the
+The plan is the list of figures of :mod:`poise.experiments.paper`; each
+figure runs one shipped scenario with a set of controllers. Runs are independent and spread over processes; the
 results are deterministic (the same command gives the same results.json,
 apart from timings, which are kept out of it).
 """
@@ -14,11 +14,14 @@ import shutil
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
 from poise.config import Scenario, build_scenario, load_yaml
+from poise.experiments.figures import figure_files
+from poise.experiments.paper import FIGURES, OFFSET_THRESHOLD_M, PAPER_NUMBERS, STIFF_SUFFIX, PaperNumber
+from poise.experiments.report import write_report
 from poise.experiments.run import RunOutcome, json_ready, run_scenario
 from poise.experiments.summary import summary_markdown
 from poise.experiments.verdict import TOLERANCE_TEXT, tally, verdict
@@ -36,86 +39,6 @@ def load_scenario(name: str, **overrides: object) -> Scenario:
     """A shipped scenario with some fields replaced."""
     path = scenario_file(name)
     return build_scenario({**load_yaml(path), **overrides}, str(path))
-
-
-@dataclass(frozen=True)
-class Figure:
-    """One figure: a scenario run with several controllers, overlaid, on one actuation."""
-
-    key: str
-    title: str
-    scenario: str
-    controllers: tuple[str, ...]
-    paper: str = ""
-    actuation: str = "series-elastic"
-
-
-#: The paper's figures, on poise's series-elastic COMAN.
-PAPER_FIGURES: tuple[Figure, ...] = (
-    Figure("fig2", "Fig. 2: independent strategies, 180 N for 0.1 s at the neck", "paper_push",
-           ("open-loop", "zmp", "attitude", "compliant"), "Fig. 2"),
-    Figure("fig3", "Fig. 3: combined strategies, 180 N for 0.1 s at the neck", "paper_push",
-           ("integrated-ni", "integrated", "compliant"), "Fig. 3"),
-    Figure("fig4", "Fig. 4: soft push, 73 N for 1 s at the pelvis", "soft_push", ("integrated", "open-loop"), "Fig. 4"),
-    Figure("fig5", "Fig. 5: a 2 kg ball at 5 m/s", "ball", ("integrated", "open-loop"), "Fig. 5"),
-)
-STIFF_SUFFIX = "-stiff"
-
-
-def stiff_twin(figure: Figure) -> Figure:
-    """The same figure with stiff joints, the paper's simulation assumption (:mod:`poise.robot.actuation`)."""
-    return replace(figure, key=figure.key + STIFF_SUFFIX, title=figure.title + ", stiff joints", actuation="stiff")
-
-
-#: The paper's figures on both actuations, then poise's additions.
-FIGURES: tuple[Figure, ...] = (
-    *PAPER_FIGURES,
-    *(stiff_twin(f) for f in PAPER_FIGURES),
-    Figure("fig4-neck", "Fig. 4 at the neck: 73 N for 1 s", "soft_push_neck", ("integrated", "open-loop")),
-    Figure("neck-all", "Beyond: every controller under the paper's push at the neck", "paper_push",
-           ("open-loop", "zmp", "attitude", "integrated-ni", "integrated", "compliant", "dcm", "lqr")),
-    Figure("pelvis", "Beyond: the paper's push at the pelvis", "paper_push_pelvis",
-           ("open-loop", "zmp", "attitude", "integrated-ni", "integrated", "compliant", "dcm", "lqr")),
-    Figure("side", "Beyond: 120 N for 0.1 s at the neck, to the left", "paper_push_side",
-           ("open-loop", "zmp", "attitude", "integrated", "compliant", "dcm", "lqr")),
-)
-
-
-@dataclass(frozen=True)
-class PaperNumber:
-    """A number in the paper's text and where poise measures it."""
-
-    quantity: str
-    paper: float | bool | str
-    unit: str
-    figure: str
-    controller: str
-    metric: str
-
-
-#: Every number in the paper's section IV text.
-PAPER_NUMBERS: tuple[PaperNumber, ...] = (
-    PaperNumber("max orientation change, ZMP-based controller", 1.3, "deg", "fig2", "zmp", "torso_pitch_max_deg"),
-    PaperNumber("max orientation change, open loop", 5.2, "deg", "fig2", "open-loop", "torso_pitch_max_deg"),
-    PaperNumber("max orientation change, attitude controller", 18.6, "deg", "fig2", "attitude", "torso_pitch_max_deg"),
-    PaperNumber("max orientation change, compliant stabilizer", 6.7, "deg", "fig3", "compliant", "torso_pitch_max_deg"),
-    PaperNumber("max orientation change, NI", 4.2, "deg", "fig3", "integrated-ni", "torso_pitch_max_deg"),
-    PaperNumber("max orientation change, I", 10.9, "deg", "fig3", "integrated", "torso_pitch_max_deg"),
-    PaperNumber("CoM settling time, ZMP-based controller", 0.8, "s", "fig2", "zmp", "com_settling_time_s"),
-    PaperNumber("CoM settling time, attitude controller", 1.0, "s", "fig2", "attitude", "com_settling_time_s"),
-    PaperNumber("CoM settling time, compliant stabilizer", 1.7, "s", "fig2", "compliant", "com_settling_time_s"),
-    PaperNumber("CoM settling time, I (about)", 1.0, "s", "fig3", "integrated", "com_settling_time_s"),
-    PaperNumber("compliant stabilizer leaves an offset from the initial posture", True, "", "fig2", "compliant",
-                "com_final_offset_m"),
-    PaperNumber("soft push: max orientation change, I", 1.76, "deg", "fig4", "integrated", "torso_pitch_max_deg"),
-    PaperNumber("soft push: max CoM deviation, I", 0.0177, "m", "fig4", "integrated", "com_dev_max_m"),
-    PaperNumber("soft push: open loop falls", True, "", "fig4", "open-loop", "fell"),
-    PaperNumber("ball: falls without the stabilizer", True, "", "fig5", "open-loop", "fell"),
-    PaperNumber("ball: falls with the stabilizer", False, "", "fig5", "integrated", "fell"),
-)
-
-#: An offset counts as one when it is larger than this (m): the metric's 1 mm settling floor, twice.
-OFFSET_THRESHOLD_M = 0.002
 
 
 #: The capacity map of the full reproduction: these controllers, this many directions.
@@ -295,9 +218,6 @@ def results_document(reproduction: Reproduction, quick: bool) -> dict[str, objec
 
 def write_outputs(reproduction: Reproduction, out_dir: Path, quick: bool, video: bool) -> list[Path]:
     """Figures, snapshots, results.json, then report.html last (its presence means complete)."""
-    from poise.experiments.figures import figure_files
-    from poise.experiments.report import write_report
-
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     report = out_dir / "report.html"
@@ -309,7 +229,7 @@ def write_outputs(reproduction: Reproduction, out_dir: Path, quick: bool, video:
     summary = out_dir / "summary.md"
     summary.write_text(summary_markdown(json.loads(results.read_text())) + "\n")
     written += [results, summary]
-    written.append(write_report(reproduction, out_dir, quick=quick, files=written))
+    written.append(write_report(reproduction, document, out_dir, quick=quick, files=written))
     return written
 
 
