@@ -154,7 +154,8 @@ def sweep_on_cluster(plan, workers: int, root: Path, memory: dict[str, list[floa
 
 def insert_cost_ms(root: Path, plan) -> float:  # type: ignore[no-untyped-def]
     """Median time of one INSERT + commit of a full row (ms)."""
-    from poise.experiments.sweep import ResultsDB, _row, scenario_columns
+    from poise.experiments.columns import scenario_columns
+    from poise.experiments.sweep.store import ResultsDB, run_row
 
     db = ResultsDB(root / "insert.sqlite")
     db.create()
@@ -164,7 +165,7 @@ def insert_cost_ms(root: Path, plan) -> float:  # type: ignore[no-untyped-def]
         run = plan.runs[i % len(plan.runs)]
         record = {"status": "ok", "error": None, "parameters": scenario_columns(run.scenario), "metrics": metrics,
                   "poise_version": "bench", "wall_time_s": 1.0, "worker": "bench"}
-        row = _row(run, record) | {"run_id": f"{run.run_id}-{i}"}
+        row = run_row(run, record) | {"run_id": f"{run.run_id}-{i}"}
         t = time.perf_counter()
         db.insert(row)
         times.append(time.perf_counter() - t)

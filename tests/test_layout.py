@@ -22,15 +22,10 @@ MAX_LINES = 500
 #: Files still over MAX_LINES, being split elsewhere; the lead empties this at merge.
 KNOWN_LONG: set[str] = {
     "robot/g1.py",  # being rewritten on branch r11-robots
-    "experiments/sweep.py",  # being split by job on this branch (r11-experiments)
     "epsac/controller.py",  # being shortened on this branch (r11-experiments)
 }
 #: Import cycles still there, being broken elsewhere (each as its modules, sorted); the lead empties this at merge.
-KNOWN_CYCLES: set[tuple[str, ...]] = {
-    # the sweep's command line and its figures; being split on this branch (r11-experiments)
-    ("poise.cli", "poise.experiments.no_harm", "poise.experiments.robust_vs_penalty", "poise.experiments.sweep",
-     "poise.experiments.versus_open_loop"),
-}
+KNOWN_CYCLES: set[tuple[str, ...]] = set()
 
 
 def _module_name(path: Path) -> str:

@@ -13,7 +13,8 @@ from poise.config import build_scenario
 from poise.control.registry import make_controller
 from poise.errors import ConfigError
 from poise.experiments.robust_vs_penalty import OPEN_LOOP, analyse, loop_table, markdown
-from poise.experiments.sweep import load_sweep, plan_sweep, scenario_columns
+from poise.experiments.columns import scenario_columns
+from poise.experiments.sweep import load_sweep, plan_sweep
 
 SMALL_PUSH = {"peak_n": 80.0, "duration_s": 0.1, "body": "neck", "at_s": 0.2}
 
@@ -139,7 +140,8 @@ def test_shipped_study_sets_every_variant_beside_the_open_loop() -> None:
 
 def test_sweep_figures_write_the_report(tmp_path: Path) -> None:
     """`poise sweep robust-vs-penalty --figures` draws this study's report (the plan varies robust_mode)."""
-    from poise.experiments.sweep import ResultsDB, _figures
+    from poise.experiments.sweep import ResultsDB
+    from poise.experiments.sweep.figures import sweep_figures
 
     db = ResultsDB(tmp_path / "results.sqlite")
     db.create()
@@ -148,7 +150,7 @@ def test_sweep_figures_write_the_report(tmp_path: Path) -> None:
     for i, row in enumerate(rows):
         db.insert({"run_id": f"r{i}", "status": "ok", **row})
     db.close()
-    paths = _figures(load_sweep("robust-vs-penalty"), tmp_path / "results.sqlite", tmp_path)
+    paths = sweep_figures(load_sweep("robust-vs-penalty"), tmp_path / "results.sqlite", tmp_path)
     assert [p.name for p in paths] == ["robust_vs_penalty.png", "robust_vs_penalty.md", "robust_vs_penalty.json"]
     assert all(p.stat().st_size > 0 for p in paths)
     assert "| attitude robust | 1 / 1 | 1 | 0 |" in paths[1].read_text()

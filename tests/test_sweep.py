@@ -18,15 +18,9 @@ import pytest
 import yaml
 
 from poise.config import Scenario
-from poise.experiments.sweep import (
-    DB_NAME,
-    load_sweep,
-    main,
-    plan_sweep,
-    run_sweep,
-    scenario_from_row,
-    study_figures,
-)
+from poise.experiments.columns import scenario_from_row
+from poise.experiments.sweep import DB_NAME, load_sweep, main, plan_sweep, run_sweep
+from poise.experiments.sweep.figures import study_figures
 
 #: Metrics that measure the computer, not the robot: they differ between two runs of one scenario.
 TIMING = {"controller_time_median_us", "tick_time_median_us", "real_time_factor"}

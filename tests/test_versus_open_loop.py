@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from poise.experiments.sweep import load_sweep, main, scenario_columns
+from poise.experiments.columns import scenario_columns
+from poise.experiments.sweep import load_sweep, main
 from poise.experiments.versus_open_loop import (
     OpenLoopComparisonError,
     analyse,

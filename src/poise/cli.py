@@ -10,40 +10,21 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 
 from poise import __version__
+from poise.argument_parser import EXIT_USAGE, OneLineParser
 from poise.errors import MESSAGE_CHARS, PoiseError, clip
 
-EXIT_USAGE = 2
 #: Exit status when the reader of stdout went away (``poise describe | head``): 128 + SIGPIPE, as a shell reports it.
 EXIT_BROKEN_PIPE = 141
 
 
 class UsageError(PoiseError):
     """Bad input from the user: reported as one line, exit status 2."""
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """argparse with one-line errors, taking ``-180,0.1`` as a flag's value, not as an option.
-
-    argparse reads any word that begins with ``-`` as an option unless it is
-    a plain negative number; a value that begins with ``-`` and a digit
-    (``--push -180,0.1``, ``--duration -1e-3``) is a value here, for every
-    flag that takes one (poise has no option spelt with a digit).
-    """
-
-    def __init__(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
-        super().__init__(*args, **kwargs)
-        self._negative_number_matcher = re.compile(r"^-\.?\d")
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        sys.stderr.write(f"{self.prog}: error: {clip(message, MESSAGE_CHARS)} (see '{self.prog} --help')\n")
-        raise SystemExit(EXIT_USAGE)
 
 
 class _Progress:
@@ -378,7 +359,7 @@ def build_parser() -> argparse.ArgumentParser:
     reproduce.add_argument("--video", action="store_true", help="also write MP4s of Fig. 5 (needs the 'video' extra)")
     reproduce.set_defaults(handler=_cmd_reproduce)
 
-    from poise.experiments.sweep import add_parser as add_sweep_parser
+    from poise.experiments.sweep.cli import add_parser as add_sweep_parser
 
     add_sweep_parser(commands)
 

@@ -34,6 +34,7 @@ import numpy as np
 
 from poise.control.registry import ROBUST_MODES
 from poise.errors import ConfigError
+from poise.experiments.columns import PARAMETER_COLUMNS
 from poise.io import write_study
 
 OPEN_LOOP = "open-loop"
@@ -155,8 +156,6 @@ def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
     """The study's runs against the open loop, and the modes against each other (module docstring)."""
     if not rows:
         raise RobustStudyError("no finished push runs in the rows")
-    from poise.experiments.sweep import PARAMETER_COLUMNS
-
     columns = [c for c in PARAMETER_COLUMNS.values() if c in rows[0] and c not in _VARIANT_COLUMNS]
     varying = [c for c in columns if len({r.get(c) for r in rows}) > 1 and not c.startswith("push_")]
     place = lambda r: tuple(r.get(c) for c in columns)  # noqa: E731 (one push and condition)

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from poise.errors import ConfigError
+from poise.experiments.columns import PARAMETER_COLUMNS
 from poise.io import write_study
 
 OPEN_LOOP = "open-loop"
@@ -57,8 +58,6 @@ def read_rows(db_path: str | Path) -> list[dict[str, object]]:
 
 def shared_columns(rows: Sequence[Mapping[str, object]]) -> list[str]:
     """The scenario columns of ``rows`` a case's two runs agree on (every parameter but :data:`NOT_SHARED`)."""
-    from poise.experiments.sweep import PARAMETER_COLUMNS
-
     present = {column for row in rows for column in row}
     return [c for c in PARAMETER_COLUMNS.values() if c in present and c not in NOT_SHARED]
 
