@@ -126,6 +126,24 @@ def test_physics_bounds_are_the_documented_numbers() -> None:
     assert held_force_bound_n(31.2, 0.13, 0.912) == pytest.approx(43.6, abs=0.05)
 
 
+def test_capture_point_is_where_the_pendulum_comes_to_rest() -> None:
+    """The demo's cart-table (z = 0.5 m) at 0.3 m/s: ξ = 0.068 m; with the ZMP held there, ẍ = ω²(x − ξ) brings
+    the CoM to rest over it (1.5 s: e^{−ωt} < 0.2 %, before the unstable mode grows the integration's error),
+    and the capture point of a whole series is taken sample by sample."""
+    from poise.physics import capture_point, pendulum_rate
+
+    omega = pendulum_rate(0.5)
+    xi = capture_point(0.0, 0.3, omega)
+    assert xi == pytest.approx(0.068, abs=5e-4)
+    x, v, dt = 0.0, 0.3, 1e-5
+    for _ in range(150_000):  # semi-implicit Euler
+        v += omega**2 * (x - xi) * dt
+        x += v * dt
+    assert x == pytest.approx(xi, abs=1e-3) and abs(v) < 1e-2
+    series = capture_point(np.array([0.0, 0.01]), np.array([0.3, 0.0]), omega)
+    assert series == pytest.approx([xi, 0.01])
+
+
 def test_held_push_capacity_stays_under_the_static_bound(tmp_path: Path) -> None:
     """The open loop's largest force held 2 s at the pelvis, forward: below m·g·d/h with the CoM over the
     ankles (what a CoM that does not move can resist) and above half of it."""

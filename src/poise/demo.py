@@ -17,8 +17,7 @@ import numpy as np
 
 from poise.epsac import Epsac, LinearModel, QpStatus
 from poise.models.cart_table import cart_table_model
-
-GRAVITY = 9.81  # m/s²
+from poise.physics import capture_point, pendulum_rate
 
 
 @dataclass(frozen=True)
@@ -31,6 +30,7 @@ class DemoResult:
     zmp_m: np.ndarray
     acceleration_m_s2: np.ndarray
     zmp_bound_m: float
+    com_height_m: float
     constrained_samples: int
     infeasible_samples: int
 
@@ -72,7 +72,8 @@ def run_demo(
         com[k], vel[k], acc[k] = x[0], x[1], u
         zmp[k] = float(plant.c @ x + plant.d * u)
         x = plant.a @ x + plant.b * u
-    return DemoResult(np.arange(samples) * ts, com, vel, zmp, acc, foot_half_length_m, constrained, infeasible)
+    return DemoResult(np.arange(samples) * ts, com, vel, zmp, acc, foot_half_length_m, com_height_m, constrained,
+                      infeasible)
 
 
 def plot_demo(result: DemoResult, path: Path) -> None:
@@ -88,8 +89,8 @@ def plot_demo(result: DemoResult, path: Path) -> None:
     ax_pos.axhspan(-result.zmp_bound_m, result.zmp_bound_m, color="0.92", label="support polygon")
     ax_pos.plot(result.time_s, result.zmp_m, label="ZMP")
     ax_pos.plot(result.time_s, result.com_m, label="CoM")
-    omega = np.sqrt(GRAVITY / 0.5)
-    ax_pos.plot(result.time_s, result.com_m + result.com_velocity_m_s / omega, "--", label="capture point")
+    capture = capture_point(result.com_m, result.com_velocity_m_s, pendulum_rate(result.com_height_m))
+    ax_pos.plot(result.time_s, capture, "--", label="capture point")
     ax_pos.set_ylabel("position (m)")
     ax_pos.legend(loc="upper right", fontsize=8)
     ax_pos.set_title("Robust EPSAC on the cart-table: 0.3 m/s initial CoM velocity")

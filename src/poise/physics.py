@@ -19,8 +19,16 @@ reference/coman/push-bounds.md works these out for COMAN.
 from __future__ import annotations
 
 import math
+from typing import TypeVar
 
+import numpy as np
+from numpy.typing import NDArray
+
+#: g (m/s²).
 GRAVITY_M_S2 = 9.81
+
+#: A position or velocity: one number, or an array of them (a time series, a vector).
+Length = TypeVar("Length", float, NDArray[np.float64])
 
 
 def pendulum_rate(com_height_m: float) -> float:
@@ -28,6 +36,17 @@ def pendulum_rate(com_height_m: float) -> float:
     if not com_height_m > 0.0:
         raise ValueError(f"com_height_m must be > 0; got {com_height_m!r}")
     return math.sqrt(GRAVITY_M_S2 / com_height_m)
+
+
+def capture_point(com_m: Length, com_velocity_m_s: Length, omega: float) -> Length:
+    """ξ = c + ċ/ω (m): where the ZMP must go for the pendulum to come to rest over it.
+
+    Args:
+        com_m: c, the CoM's horizontal position (m), along an axis or as vectors.
+        com_velocity_m_s: ċ (m/s), shaped as ``com_m``.
+        omega: ω = √(g/z) (1/s), :func:`pendulum_rate`.
+    """
+    return com_m + com_velocity_m_s / omega
 
 
 def half_sine_weight(duration_s: float, omega: float) -> float:

@@ -170,10 +170,14 @@ class SupportGeometry:
         """d(θ): from the CoM's projection to the polygon's edge along θ (m)."""
         return ray_to_edge(self.com_xy_m, self.polygon_m, math.radians(direction_deg))
 
+    def ankle_bound_ns(self, direction_deg: float) -> float:
+        """m·ω·d(θ): the largest impulse at the CoM's height the ankle strategy recovers along θ (N·s)."""
+        return impulse_bound_ns(self.mass_kg, self.com_height_m, self.reach_m(direction_deg), self.com_height_m)
+
     def impulse_bounds_ns(self, direction_deg: float, duration_s: float) -> tuple[float, float, float]:
         """(at the CoM's height, at the push's height, at the push's height for a half sine of ``duration_s``)."""
         d = self.reach_m(direction_deg)
-        at_com = impulse_bound_ns(self.mass_kg, self.com_height_m, d, self.com_height_m)
+        at_com = self.ankle_bound_ns(direction_deg)
         at_push = impulse_bound_ns(self.mass_kg, self.com_height_m, d, self.push_height_m)
         weight = half_sine_weight(duration_s, pendulum_rate(self.com_height_m))
         return at_com, at_push, at_push / weight

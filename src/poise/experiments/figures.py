@@ -11,6 +11,7 @@ from poise.experiments.metrics import along
 from poise.experiments.paper import FIGURES
 from poise.experiments.plots import _pyplot, overlay_figure, shade_disturbance
 from poise.io import atomic_output
+from poise.physics import capture_point, pendulum_rate
 
 
 def zmp_figure(results, path: Path, title: str) -> None:  # type: ignore[no-untyped-def]
@@ -21,7 +22,7 @@ def zmp_figure(results, path: Path, title: str) -> None:  # type: ignore[no-unty
     theta = results[0].scenario.disturbance_direction_deg
     d = np.array([math.cos(math.radians(theta)), math.sin(math.radians(theta))])
     extent = info.support_polygon_m @ d
-    omega = math.sqrt(9.81 / info.com_height_m)
+    omega = pendulum_rate(info.com_height_m)
     for ax in (ax_zmp, ax_cp):
         ax.axhline(extent.max(), color="k", lw=0.8, ls="--")
         ax.axhline(extent.min(), color="k", lw=0.8, ls="--")
@@ -30,7 +31,7 @@ def zmp_figure(results, path: Path, title: str) -> None:  # type: ignore[no-unty
         log = result.log
         label = result.scenario.controller + (" (fell)" if result.fell else "")
         ax_zmp.plot(log["time_s"], along(log["zmp_est_m"], theta), lw=0.9, label=label)
-        capture = along(log["com_true_m"], theta) + along(log["com_velocity_true_m_s"], theta) / omega
+        capture = capture_point(along(log["com_true_m"], theta), along(log["com_velocity_true_m_s"], theta), omega)
         ax_cp.plot(log["time_s"], capture, lw=1.0, label=label)
     ax_zmp.set_ylabel("ZMP from F/T (m)")
     ax_cp.set_ylabel("capture point (m)")

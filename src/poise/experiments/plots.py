@@ -10,6 +10,7 @@ import numpy as np
 
 from poise.experiments.metrics import along, contact_onset_s
 from poise.io import atomic_output
+from poise.physics import capture_point, pendulum_rate
 from poise.sim.simulator import RunResult
 
 
@@ -44,9 +45,8 @@ def plot_run(result: RunResult, path: Path) -> None:
     log, sc = result.log, result.scenario
     t = log["time_s"]
     theta = sc.disturbance_direction_deg
-    omega = math.sqrt(9.81 / result.info.com_height_m)
     com = along(log["com_true_m"], theta)
-    capture = com + along(log["com_velocity_true_m_s"], theta) / omega
+    capture = capture_point(com, along(log["com_velocity_true_m_s"], theta), pendulum_rate(result.info.com_height_m))
     polygon = result.info.support_polygon_m
     extent = polygon @ np.array([math.cos(math.radians(theta)), math.sin(math.radians(theta))])
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)

@@ -13,8 +13,10 @@ from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
 
+from poise.experiments.capacity import support_geometry
 from poise.experiments.paper import FIGURES
 from poise.experiments.summary import summary_lines
+from poise.experiments.why import ball_transfer
 from poise.io import atomic_output
 
 _STYLE = """
@@ -78,9 +80,6 @@ def _outcome_cell(ours: object, fell: object, paper: object, unit: str) -> str:
 
 def _placement_notes(reproduction) -> str:  # type: ignore[no-untyped-def]
     """Where the soft push is applied and why, and what the ball passes on: computed, not written."""
-    from poise.experiments.capacity import support_geometry
-    from poise.experiments.why import ball_transfer
-
     items = []
     soft = reproduction.outcomes.get(("fig4", "integrated"))
     if soft is not None:
@@ -120,49 +119,35 @@ def _versions() -> str:
 
 
 def _limits_table(reproduction) -> str:  # type: ignore[no-untyped-def]
-    """Each disturbance against the ankle strategy's capture-point bound in its direction."""
+    """Each disturbance against the ankle strategy's capture-point bound in its direction.
+
+    The bound m·ω·d and the push point's height h come from
+    :class:`~poise.experiments.capacity.SupportGeometry`; a disturbance of
+    impulse J at h turns the robot about its ankles as J·h/z would at the CoM's height z.
+    """
     rows, seen = [], set()
     for figure in FIGURES:
         outcome = next((o for (f, _), o in reproduction.outcomes.items() if f == figure.key), None)
         if outcome is None or figure.scenario in seen:
             continue
         seen.add(figure.scenario)
-        result = outcome.result
-        sc, info = result.scenario, result.info
-        theta = math.radians(sc.disturbance_direction_deg)
-        d = (math.cos(theta), math.sin(theta))
-        reach = max(p[0] * d[0] + p[1] * d[1] for p in info.support_polygon_m)
-        omega = math.sqrt(9.81 / info.com_height_m)
-        bound = info.mass_kg * omega * reach
+        sc = outcome.result.scenario
         if sc.push is not None:
-            impulse = sc.push.impulse_ns
-            height = _push_height(result, sc.push.body)
+            impulse, body = sc.push.impulse_ns, sc.push.body
             what = f"push {sc.push.peak_n:g} N, {sc.push.shape}, {sc.push.duration_s:g} s at {sc.push.body}"
         else:
-            impulse = sc.ball.mass_kg * sc.ball.speed_m_s
-            height = _push_height(result, sc.ball.body)
+            impulse, body = sc.ball.mass_kg * sc.ball.speed_m_s, sc.ball.body
             what = f"ball {sc.ball.mass_kg:g} kg at {sc.ball.speed_m_s:g} m/s at {sc.ball.body}"
-        at_com = impulse * height / info.com_height_m
+        geometry = support_geometry(sc.robot, body)
+        height = geometry.push_height_m
+        bound = geometry.ankle_bound_ns(sc.disturbance_direction_deg)
+        at_com = impulse * height / geometry.com_height_m
         rows.append(f"<tr><td>{html.escape(what)}</td><td class=num>{impulse:.1f}</td><td class=num>{height:.2f}</td>"
                     f"<td class=num>{at_com:.1f}</td><td class=num>{bound:.1f}</td>"
                     f"<td class=num>{100 * at_com / bound:.0f} %</td></tr>")
     return ("<table><tr><th>disturbance</th><th>impulse (N·s)</th><th>height (m)</th>"
             "<th>impulse at CoM height with the same angular impulse (N·s)</th>"
             "<th>ankle bound m·ω·d (N·s)</th><th>share of the bound</th></tr>" + "".join(rows) + "</table>")
-
-
-def _push_height(result, body: str | None) -> float:  # type: ignore[no-untyped-def]
-    """Height of the push point in the standing posture (m)."""
-    import mujoco
-
-    from poise.sim.disturbances import resolve_point
-    from poise.sim.simulator import build_models
-
-    robot = build_models(result.scenario)[1]
-    data = robot.standing_data()
-    point = resolve_point(robot.model, robot.spec, body, "body")
-    mujoco.mj_kinematics(robot.model, data)
-    return float(point.world(data)[2])
 
 
 def _parameters() -> str:

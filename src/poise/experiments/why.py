@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from poise.experiments.capacity import SupportGeometry, support_geometry
 from poise.experiments.metrics import contact_onset_s
 from poise.experiments.run import RunOutcome
+from poise.physics import GRAVITY_M_S2
 
 FloatArray = NDArray[np.float64]
 
@@ -72,8 +73,6 @@ def _energies(outcome: RunOutcome) -> tuple[FloatArray, FloatArray]:
 def rebound_energy(outcome: RunOutcome) -> str:
     """The rocking's energy: above standing at its first turn, what the landing on the other edge took, and
     what tipping over that edge costs from standing, m·g·(√(z² + d²) − z), d from the CoM to that edge."""
-    from poise.physics import GRAVITY_M_S2
-
     log, scenario, info = outcome.result.log, outcome.result.scenario, outcome.result.info
     time_s, energy = _energies(outcome)
     after = _after_onset(outcome)
