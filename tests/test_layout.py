@@ -22,7 +22,6 @@ MAX_LINES = 500
 #: Files still over MAX_LINES, being split elsewhere; the lead empties this at merge.
 KNOWN_LONG: set[str] = {
     "robot/g1.py",  # being rewritten on branch r11-robots
-    "epsac/controller.py",  # being shortened on this branch (r11-experiments)
 }
 #: Import cycles still there, being broken elsewhere (each as its modules, sorted); the lead empties this at merge.
 KNOWN_CYCLES: set[tuple[str, ...]] = set()

@@ -12,6 +12,10 @@ Each sample t the controller
    (:mod:`poise.epsac.qp`);
 5. applies u(t) = u(t−1) + U*(1) and advances its model.
 
+Steps 1–4 are linear in the sample's data until a bound is active: they are
+folded into matrices once, when the controller is built
+(:mod:`poise.epsac.linear_maps`), and a sample is a few products with them.
+
 The internal model is an independent (parallel) model driven by the applied
 inputs. A caller that measures the plant's state can pass it to :meth:`Epsac.step`
 (``state=``): the model is then realigned to it before predicting, which is
@@ -38,7 +42,6 @@ cancels a lasting d̂ (u → −d̂), the integral action the realignment remove
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -46,6 +49,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from poise.epsac.disturbance import DisturbanceModel
 from poise.epsac.gain import matched_weight
+from poise.epsac.linear_maps import EpsacStep, linear_maps
 from poise.epsac.model import LinearModel
 from poise.epsac.predictor import Predictor
 from poise.epsac.qp import HorizonQP, QpStatus
@@ -71,92 +75,6 @@ MAX_GROWTH = 1e12
 
 #: How a robust strength acts (:class:`Epsac`'s ``robust_via``): the SVD extension, or the matched move penalty.
 RobustVia = Literal["svd", "penalty"]
-
-
-class EpsacStep:
-    """What one :meth:`Epsac.step` computed, for inspection and plotting.
-
-    The vectors are evaluated on first access from the sample's data, so that
-    the control loop does not pay for them.
-
-    Attributes:
-        u: the input applied now, u(t).
-        u_base: the base input u(t−1).
-        du: all Nu optimizing moves U*.
-        status: unconstrained, constrained or infeasible.
-    """
-
-    __slots__ = ("u", "u_base", "du", "status", "_z", "_maps", "_setpoint_term")
-
-    def __init__(
-        self,
-        u: float,
-        u_base: float,
-        du: FloatArray,
-        status: QpStatus,
-        z: FloatArray,
-        maps: "_LinearMaps",
-        setpoint_term: FloatArray | None,
-    ) -> None:
-        self.u, self.u_base, self.du, self.status = u, u_base, du, status
-        self._z, self._maps, self._setpoint_term = z, maps, setpoint_term
-
-    @property
-    def y_base(self) -> FloatArray:
-        """Ȳ, the base response over the rows k = N1 … N2."""
-        return self._maps.y_base @ self._z
-
-    @property
-    def reference(self) -> FloatArray:
-        """R, the reference trajectory over the rows."""
-        reference = self._maps.reference @ self._z
-        return reference if self._setpoint_term is None else reference + self._setpoint_term
-
-    @property
-    def y_pred(self) -> FloatArray:
-        """Ȳ + G_used·U*, the predicted outputs."""
-        return self.y_base + self._maps.g_used @ self.du
-
-    @property
-    def y_model(self) -> FloatArray:
-        """Ȳ + G·U*, the nominal prediction: the output bounds hold on it."""
-        return self.y_base + self._maps.g @ self.du
-
-    @property
-    def mismatch(self) -> float:
-        """n(t) = y(t) − (C x(t) + D u(t−1))."""
-        return float(self._maps.mismatch @ self._z)
-
-
-@dataclass(frozen=True, eq=False)
-class _LinearMaps:
-    """Everything a sample computes is linear in z = [y, w, u(t−1), x(t), history(t−1), d̂].
-
-    Attributes:
-        mismatch: n(t) = mismatch @ z.
-        history: history(t) = history @ z.
-        y_base: Ȳ = y_base @ z.
-        reference: R = reference @ z (constant set point w).
-        moves: unconstrained U* = moves @ z.
-        bounded: the bounded quantities at the unconstrained optimum,
-            [u(t) … u(t+Nu−1); Ȳ + G U*] = bounded @ z (nominal G).
-        moves_from_w, ref_from_w, bounded_from_w: what a set-point
-            trajectory w(t+1 … t+N2) adds to U*, R and the bounded quantities.
-        g_used: G_used.
-        g: the nominal G.
-    """
-
-    mismatch: FloatArray
-    history: FloatArray
-    y_base: FloatArray
-    reference: FloatArray
-    moves: FloatArray
-    bounded: FloatArray
-    moves_from_w: FloatArray
-    ref_from_w: FloatArray
-    bounded_from_w: FloatArray
-    g_used: FloatArray
-    g: FloatArray
 
 
 def _bound_vector(name: str, value: ArrayLike | None, size: int, default: float) -> FloatArray | float:
@@ -325,7 +243,7 @@ class Epsac:
         # (With G_c in the bounds too, the cart-table demo's ZMP left a 0.1 m
         # bound by 3 mm: G_c is a design matrix, not the plant's response.)
         self._qp = HorizonQP(hessian, self.G)
-        self._maps = self._linear_maps(gain)
+        self._maps = linear_maps(plant, self.disturbance, self.predictor, self.alpha, n2, gain, g_used)
         self._lower = np.concatenate((self.u_min, self.y_min))
         self._upper = np.concatenate((self.u_max, self.y_max))
         self._lower_now, self._upper_now = self._lower.copy(), self._upper.copy()  # per-sample bounds
@@ -379,48 +297,6 @@ class Epsac:
         self._d_hat = 0.0
         self._x_measured: FloatArray | None = None  # the last realigned state, for d̂
         self.last = None
-
-    def _linear_maps(self, gain: FloatArray) -> _LinearMaps:
-        """Fold the mismatch, the history update, Ȳ, R and U* into matrices on z."""
-        plant, predictor = self.plant, self.predictor
-        nx, nh = plant.order, self.disturbance.history_size
-        size = 4 + nx + nh
-        y_col, w_col, u_col, x_cols, h_cols, d_col = 0, 1, 2, slice(3, 3 + nx), slice(3 + nx, size - 1), size - 1
-        mismatch = np.zeros(size)
-        mismatch[y_col], mismatch[u_col], mismatch[x_cols] = 1.0, -plant.d, -plant.c
-        transition, innovation = self.disturbance.update_matrices()
-        history = np.outer(innovation, mismatch)
-        history[:, h_cols] += transition
-        y_base = predictor.noise_rows @ history
-        y_base[:, x_cols] += predictor.state_rows
-        y_base[:, u_col] += predictor.held_input
-        y_base[:, d_col] += predictor.held_input - plant.d  # d̂ held, through the state only
-        # r(t+k|t) = α^k y(t) + Σ_{m=1..k} α^(k−m) (1−α) w(t+m), rows k = N1 … N2.
-        steps = predictor.steps
-        from_y = self.alpha ** steps.astype(float)
-        reference = np.zeros((steps.size, size))
-        reference[:, y_col] = from_y
-        reference[:, w_col] = 1.0 - from_y
-        lags = steps[:, None] - np.arange(1, self.n2 + 1)[None, :]
-        ref_from_w = np.where(lags >= 0, (1.0 - self.alpha) * self.alpha ** np.maximum(lags, 0), 0.0)
-        moves = gain @ (reference - y_base)
-        inputs = moves.copy()
-        inputs[:, u_col] += 1.0
-        moves_from_w = gain @ ref_from_w
-        g_used = self.G_used
-        return _LinearMaps(
-            mismatch=mismatch,
-            history=history,
-            y_base=y_base,
-            reference=reference,
-            moves=moves,
-            bounded=np.vstack((inputs, y_base + self.G @ moves)),
-            moves_from_w=moves_from_w,
-            ref_from_w=ref_from_w,
-            bounded_from_w=np.vstack((moves_from_w, self.G @ moves_from_w)),
-            g_used=g_used,
-            g=self.G,
-        )
 
     def step(
         self,
