@@ -32,13 +32,18 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
+import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
 from poise.config import build_scenario
+from poise.experiments.plots import _pyplot
 from poise.experiments.run import json_ready, run_scenario
 from poise.io import atomic_output
 from poise.physics import half_sine_weight, held_force_bound_n, impulse_bound_ns, pendulum_rate
+from poise.robot.info import robot_info
+from poise.sim.disturbances import resolve_point
+from poise.sim.simulator import build_models
 
 FloatArray = NDArray[np.float64]
 
@@ -192,12 +197,6 @@ class SupportGeometry:
 
 def support_geometry(robot: str, body: str | None) -> SupportGeometry:
     """The bounds' view of ``robot`` standing, pushed at ``body`` (None: its default push point)."""
-    import mujoco
-
-    from poise.robot.info import robot_info
-    from poise.sim.disturbances import resolve_point
-    from poise.sim.simulator import build_models
-
     _, ctl = build_models(build_scenario({"robot": robot}, "capacity"))
     info = robot_info(ctl, 0.005)
     data = ctl.standing_data()
@@ -295,8 +294,6 @@ _BOUND_CURVES = {
 
 def polar_plot(result: dict, path: Path) -> None:
     """Every controller's capacity and the physical bounds on one polar plot."""
-    from poise.experiments.plots import _pyplot
-
     plt = _pyplot()
     theta = np.radians(np.array(result["directions_deg"] + [result["directions_deg"][0]]))
     closed = lambda values: np.array(list(values) + [values[0]])  # noqa: E731

@@ -7,9 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
+from poise.experiments.capacity import polar_plot
 from poise.experiments.metrics import along
 from poise.experiments.paper import FIGURES
 from poise.experiments.plots import _pyplot, overlay_figure, shade_disturbance
+from poise.experiments.video import VideoUnavailable, snapshot_strip, write_video
 from poise.io import atomic_output
 from poise.physics import capture_point, pendulum_rate
 
@@ -63,8 +65,6 @@ def figure_files(reproduction, out_dir: Path, video: bool) -> list[Path]:  # typ
         written.append(path)
     written += _ball_media(reproduction, folder, video)
     if reproduction.capacity is not None:
-        from poise.experiments.capacity import polar_plot
-
         path = folder / "capacity.png"
         polar_plot(reproduction.capacity, path)
         written.append(path)
@@ -73,8 +73,6 @@ def figure_files(reproduction, out_dir: Path, video: bool) -> list[Path]:  # typ
 
 def _ball_media(reproduction, folder: Path, video: bool) -> list[Path]:  # type: ignore[no-untyped-def]
     """Fig. 5's snapshot strips (with and without the stabilizer) and, with --video, MP4s."""
-    from poise.experiments.video import VideoUnavailable, snapshot_strip, write_video
-
     written = []
     for controller in ("integrated", "open-loop"):
         outcome = reproduction.outcomes.get(("fig5", controller))

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from poise.experiments.plots import _pyplot, save_figure
 from poise.experiments.versus_open_loop import (
     OPEN_LOOP,
     OpenLoopComparisonError,
@@ -162,8 +163,6 @@ def markdown(analysis: Mapping[str, object], bounds: Mapping[str, Mapping[str, f
 def figure(rows: Sequence[Mapping[str, object]], analysis: Mapping[str, object],
            bounds: Mapping[str, Mapping[str, float]], path: Path) -> None:
     """A panel per controller (rows) and push kind (columns): survived, fell, harmed."""
-    from poise.experiments.plots import _pyplot, save_figure
-
     plt = _pyplot()
     controllers, kinds = analysis["controllers"], analysis["kinds"]
     fig, axes = plt.subplots(len(controllers), len(kinds), figsize=(3.0 * len(kinds), 1.9 * len(controllers)),

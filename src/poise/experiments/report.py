@@ -13,11 +13,17 @@ from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
 
+from poise.control.attitude import AttitudeParams
+from poise.control.zmp import ZmpParams
 from poise.experiments.capacity import support_geometry
 from poise.experiments.paper import FIGURES
 from poise.experiments.summary import summary_lines
 from poise.experiments.why import ball_transfer
 from poise.io import atomic_output
+from poise.robot.estimator import EstimatorParams
+from poise.robot.ik import IkParams
+from poise.robot.limits import Limits
+from poise.robot.wrench import WrenchLimits
 
 _STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; color: #222; line-height: 1.45; }
@@ -151,13 +157,6 @@ def _limits_table(reproduction) -> str:  # type: ignore[no-untyped-def]
 
 
 def _parameters() -> str:
-    from poise.control.attitude import AttitudeParams
-    from poise.control.zmp import ZmpParams
-    from poise.robot.estimator import EstimatorParams
-    from poise.robot.ik import IkParams
-    from poise.robot.limits import Limits
-    from poise.robot.wrench import WrenchLimits
-
     blocks = []
     for cls in (ZmpParams, AttitudeParams, EstimatorParams, IkParams, WrenchLimits, Limits):
         fields = ", ".join(f"{k} = {v!r}" for k, v in dataclasses.asdict(cls()).items())

@@ -19,6 +19,8 @@ from importlib import resources
 from pathlib import Path
 
 from poise.config import Scenario, build_scenario, load_yaml
+from poise.control.registry import CONTROLLERS
+from poise.experiments.capacity import CapacitySettings, capacity_map
 from poise.experiments.figures import figure_files
 from poise.experiments.paper import FIGURES, OFFSET_THRESHOLD_M, PAPER_NUMBERS, STIFF_SUFFIX, PaperNumber
 from poise.experiments.report import write_report
@@ -64,8 +66,6 @@ class Reproduction:
 
 def plan(quick: bool) -> list[tuple[str, str, Scenario]]:
     """(figure, controller, scenario) of every run; --quick keeps the paper's figures, 3.5 s each."""
-    from poise.control.registry import CONTROLLERS
-
     runs = []
     for figure in FIGURES:
         if quick and not figure.paper:
@@ -118,8 +118,6 @@ def run_all(quick: bool = False, workers: int | None = None,
     for figure, controller, scenario in runs:
         reproduction.outcomes[(figure, controller)] = results[scenario.model_dump_json()]
     if not quick:
-        from poise.experiments.capacity import CapacitySettings, capacity_map
-
         finished = len(keys)
 
         def after(done: int, _: int) -> None:

@@ -32,10 +32,22 @@ from pathlib import Path
 
 import numpy as np
 
+from poise.config import Scenario
+from poise.control.attitude import FIRST_ORDER_ATTITUDE, AttitudeAxis, AttitudeParams
+from poise.control.integrated import INTEGRATED_ATTITUDE
 from poise.control.registry import ROBUST_MODES
+from poise.control.zmp import ZmpAxis, ZmpParams
+from poise.epsac import first_move_gain, matched_weight, robustify
+from poise.epsac.gain import nominal_g
 from poise.errors import ConfigError
 from poise.experiments.columns import PARAMETER_COLUMNS
+from poise.experiments.no_harm import read_rows
+from poise.experiments.plots import _pyplot, save_figure
 from poise.io import write_study
+from poise.models import cart_table_model, double_integrator_model
+from poise.robot.info import robot_info
+from poise.robot.model import RobotModel
+from poise.robot.registry import robot_spec
 
 OPEN_LOOP = "open-loop"
 #: Metrics compared between modes (name → (column, unit, format)).
@@ -79,16 +91,6 @@ def loop_table(robot: str = "coman", ts: float = 0.005) -> dict[str, object]:
         moves are of the sign that reduces the error when positive);
         ``n1``: model → N1 → σ, σ_c, cond(G), cond(G_c), γ nominal and robust, matched λ.
     """
-    from poise.control.attitude import FIRST_ORDER_ATTITUDE, AttitudeAxis, AttitudeParams
-    from poise.control.integrated import INTEGRATED_ATTITUDE
-    from poise.control.zmp import ZmpAxis, ZmpParams
-    from poise.epsac import first_move_gain, matched_weight, robustify
-    from poise.epsac.gain import nominal_g
-    from poise.models import cart_table_model, double_integrator_model
-    from poise.robot.info import robot_info
-    from poise.robot.model import RobotModel
-    from poise.robot.registry import robot_spec
-
     spec = robot_spec(robot)
     height = robot_info(RobotModel(spec, spec.compile()), ts).com_height_m
 
@@ -130,8 +132,6 @@ def loop_table(robot: str = "coman", ts: float = 0.005) -> dict[str, object]:
 
 def _condition(row: Mapping[str, object], varying: Sequence[str]) -> str:
     """``nominal``, ``mass_scale 0.8``, ``delay_s 0.02``, ``noise`` …: what differs from the defaults."""
-    from poise.config import Scenario
-
     defaults = {}
     for section in ("mismatch", "sensors"):
         defaults |= {f"{section}_{k}": v for k, v in Scenario.model_fields[section].default_factory().model_dump().items()}
@@ -298,8 +298,6 @@ def figure(analysis: Mapping[str, object], path: Path) -> None:
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
-    from poise.experiments.plots import _pyplot, save_figure
-
     plt = _pyplot()
     variants = analysis["variants"]
     columns = [f"{c} | {p:g} N" for c in analysis["conditions"] for p in analysis["peaks_n"]]
@@ -338,8 +336,6 @@ def figure(analysis: Mapping[str, object], path: Path) -> None:
 
 def robust_vs_penalty_report(db_path: str | Path, out_dir: str | Path) -> list[Path]:
     """Write ``robust_vs_penalty.png``, ``.md`` and ``.json`` (last: complete) from a sweep's rows."""
-    from poise.experiments.no_harm import read_rows
-
     rows = [r for r in read_rows(db_path) if r.get("push_peak_n") is not None]
     robots = {str(r["robot"]) for r in rows}
     if len(robots) > 1:

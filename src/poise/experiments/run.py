@@ -13,6 +13,7 @@ import yaml
 
 from poise.config import Scenario
 from poise.experiments.metrics import compute_metrics, contact_onset_s
+from poise.experiments.plots import plot_run
 from poise.sim.log import CHANNELS, save_log
 from poise.sim.simulator import RunResult, Simulation
 
@@ -71,8 +72,6 @@ def write_run(outcome: RunOutcome, out_dir: Path) -> list[Path]:
     Everything is written into a staging folder first and moved into place at
     the end, so an interrupted run leaves no partial set behind.
     """
-    from poise.experiments.plots import plot_run
-
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     names = ["log.npz", "scenario.yaml", "plot.png", "metrics.json"]

@@ -30,7 +30,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from poise.errors import ConfigError
+from poise.experiments.capacity import peak_for_impulse, support_geometry
 from poise.experiments.columns import PARAMETER_COLUMNS
+from poise.experiments.plots import _pyplot, save_figure
 from poise.io import write_study
 
 OPEN_LOOP = "open-loop"
@@ -162,8 +164,6 @@ def push_bounds_n(robot: str, pushes: Iterable[tuple[str, str, float, float]]) -
     height (:meth:`~poise.experiments.capacity.SupportGeometry.impulse_bounds_ns`,
     as a peak), or the force held with the CoM over the ankles for a constant push.
     """
-    from poise.experiments.capacity import peak_for_impulse, support_geometry
-
     geometries: dict[str, object] = {}
     bounds: dict[tuple[str, str, float, float], float] = {}
     for body, shape, duration, direction in sorted(set(pushes)):
@@ -296,8 +296,6 @@ def figure(analysis: Mapping[str, object], path: Path) -> None:
     """A panel per push: a row per controller (the open loop first), a cell per condition."""
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
-
-    from poise.experiments.plots import _pyplot, save_figure
 
     plt = _pyplot()
     kinds = list(_COLOURS)

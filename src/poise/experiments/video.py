@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from poise.errors import install_hint
 from poise.io import atomic_output
+from poise.sim.disturbances import horizontal_direction, resolve_point
 from poise.sim.simulator import RunResult, build_models
 
 #: Frames per second of the videos.
@@ -119,8 +120,6 @@ def _stamp_time(image: NDArray[np.uint8], time_s: float) -> NDArray[np.uint8]:
 def frames(result: RunResult, times_s: NDArray[np.float64], width: int = 640, height: int = 480,
            stamp_time: bool = False) -> list[NDArray[np.uint8]]:
     """Rendered RGB frames of the run at the given times (nearest logged sample), filmed across the push."""
-    from poise.sim.disturbances import horizontal_direction, resolve_point
-
     scenario = result.scenario
     sim_robot, _ = build_models(scenario)
     model = sim_robot.model

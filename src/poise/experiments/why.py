@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
+import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
@@ -20,6 +21,7 @@ from poise.experiments.capacity import SupportGeometry, support_geometry
 from poise.experiments.metrics import contact_onset_s
 from poise.experiments.run import RunOutcome
 from poise.physics import GRAVITY_M_S2
+from poise.sim.simulator import build_models
 
 FloatArray = NDArray[np.float64]
 
@@ -51,10 +53,6 @@ def fall_story(outcome: RunOutcome) -> str:
 
 def _energies(outcome: RunOutcome) -> tuple[FloatArray, FloatArray]:
     """(time (s), mechanical energy above the first sample's (J)) from the logged configurations."""
-    import mujoco
-
-    from poise.sim.simulator import build_models
-
     log = outcome.result.log
     model = build_models(outcome.result.scenario)[0].model
     model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
