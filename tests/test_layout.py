@@ -138,15 +138,27 @@ def _cycle_path(graph: dict[str, set[str]], component: list[str]) -> str:
     raise AssertionError(f"{component} is not a cycle")
 
 
+def test_a_cycle_is_found_and_shown_as_a_closed_path() -> None:
+    """a → b → c → a is one component (d, importing into it, is not part of it); a package's __init__ counts."""
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
+    assert cycles(graph) == [["a", "b", "c"]]
+    assert _cycle_path(graph, ["a", "b", "c"]) == "a → b → c → a"
+    assert _with_packages("poise.x.y", "poise.z") == ["poise.x", "poise.x.y"]
+    assert _with_packages("poise.x.y", "poise.x.w") == ["poise.x.y"]  # poise.x is already running
+
+
 def test_the_import_graph_can_be_walked_and_resolves_submodules() -> None:
+    """Imports inside functions count, and a package's ``__init__`` is a module of the graph."""
     graph = import_graph()
     assert "poise.experiments.run" in graph["poise.cli"]  # inside a function
     assert "poise.epsac.controller" in graph["poise.epsac"]  # a package's __init__
 
 
 def test_poise_modules_import_each_other_without_a_cycle() -> None:
+    """No strongly connected component of poise's import graph but those :data:`KNOWN_CYCLES` lists."""
     graph = import_graph()
-    found = {tuple(component): _cycle_path(graph, component) for component in cycles(graph)}
+    found = {tuple(component): f"{_cycle_path(graph, component)} (all of: {', '.join(component)})"
+             for component in cycles(graph)}
     unexpected = {members: path for members, path in found.items() if members not in KNOWN_CYCLES}
     assert not unexpected, "import cycles:\n" + "\n".join(unexpected.values())
     stale = KNOWN_CYCLES - set(found)
@@ -154,6 +166,7 @@ def test_poise_modules_import_each_other_without_a_cycle() -> None:
 
 
 def test_no_source_file_is_longer_than_the_limit() -> None:
+    """No file under src/poise over :data:`MAX_LINES` lines but those :data:`KNOWN_LONG` lists."""
     lengths = {path.relative_to(SOURCE).as_posix(): len(path.read_text().splitlines())
                for path in SOURCE.rglob("*.py")}
     long = {name: n for name, n in lengths.items() if n > MAX_LINES}
