@@ -24,6 +24,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from pydantic import ValidationError
 
 from poise.config import MAX_SEED, Scenario, build_scenario, load_yaml, one_line_error
@@ -135,8 +136,6 @@ def _random_spec(spec: object, where: str) -> UniformDraw | list[Any]:
 
 def _draw(rng_seed: int, path: str, spec: UniformDraw | list[Any], draws: int, where: str) -> list[object]:
     """``draws`` values of one random parameter, from its own stream."""
-    import numpy as np
-
     rng = np.random.default_rng([rng_seed, zlib.crc32(path.encode())])
     if isinstance(spec, UniformDraw):
         if _integer_field(path):
@@ -152,6 +151,7 @@ def _draw(rng_seed: int, path: str, spec: UniformDraw | list[Any], draws: int, w
 
 def _check_bodies(runs: Iterable[PlannedRun], source: str) -> None:
     """Look up every push and ball body on its robot (once per robot and name)."""
+    # the robots, only when a plan is made: every `poise` command builds the sweep's parser
     from poise.robot.registry import robot_spec
     from poise.sim.disturbances import UnknownPushPoint, resolve_point
 

@@ -8,11 +8,15 @@ It lives in a module of its own so that workers find it by its real name
 from __future__ import annotations
 
 import os
+import socket
 import time
+import traceback
 from pathlib import Path
 
+from poise import __version__
 from poise.config import Scenario
 from poise.experiments.columns import scenario_columns
+from poise.sim.log import CHANNELS
 
 
 def run_task(run_id: str, fields: dict, save_log: bool = False) -> dict:
@@ -22,10 +26,7 @@ def run_task(run_id: str, fields: dict, save_log: bool = False) -> dict:
     ``error`` with ``status = 'error'``. With ``save_log`` the dict also
     carries the time series (``log``) for the client to write.
     """
-    import socket
-    import traceback
-
-    from poise import __version__
+    # the simulation, only on the worker: the client (and every `poise` command's parser) does not load it
     from poise.experiments.run import json_ready, metrics_record, run_scenario
 
     started = time.perf_counter()
@@ -37,8 +38,6 @@ def run_task(run_id: str, fields: dict, save_log: bool = False) -> dict:
         record["metrics"] = metrics_record(outcome)
         if save_log:
             result = outcome.result
-            from poise.sim.log import CHANNELS
-
             record["log"] = dict(result.log)
             record["log_metadata"] = json_ready({
                 "scenario": scenario.model_dump(), "channels": {k: v[1] for k, v in CHANNELS.items()},
