@@ -11,7 +11,7 @@ Sections (each prints a Markdown table to stdout; progress goes to stderr):
    untimed settling steps).
 2. *Closed loop*: every registered controller, the paper push at the pelvis
    (180 N half-sine, 0.1 s, at 1.5 s), 5 s. Per round and controller two runs:
-   a plain ``run_scenario`` (real-time factor, the log's estimator_us,
+   a plain ``poise.run`` (real-time factor, the log's estimator_us,
    controller_us, ik_us) and an instrumented ``poise.run`` in which the
    simulator module's ``mujoco`` is a proxy that times ``mj_step1``,
    ``mj_step2`` and ``mj_step`` (the physics of each control period) and
@@ -66,7 +66,7 @@ import poise.sim.simulator as simulator_module
 from poise.config import build_scenario
 from poise.control.registry import CONTROLLERS
 from poise.epsac import Epsac
-from poise.experiments.run import run_scenario
+import poise
 from poise.robot.ik import LegIK
 from poise.types import BodyReference, rotation_error
 from poise.robot.model import RobotModel
@@ -316,14 +316,14 @@ class LoopStats:
 def closed_loop(rounds: int, machine: Machine) -> tuple[dict[str, LoopStats], tuple[float, float]]:
     stats = {name: LoopStats(name) for name in CONTROLLERS}
     # Warm-up: imports, first compilation of the model, numpy code paths.
-    run_scenario(scenario("open-loop"))
+    poise.run(scenario("open-loop"))
     loads = []
     for r in range(rounds):
         for name in CONTROLLERS:
             machine.begin()
             st = stats[name]
             gc.collect()
-            outcome = run_scenario(scenario(name))
+            outcome = poise.run(scenario(name))
             res = outcome.result
             st.rtf.append(res.simulated_s / res.wall_time_s)
             st.fell.append(res.fall_time_s)
@@ -335,7 +335,7 @@ def closed_loop(rounds: int, machine: Machine) -> tuple[dict[str, LoopStats], tu
                 st.reference_log = {k: L[k].copy() for k in ("pelvis_ref_m", "torso_pitch_ref_rad", "torso_roll_ref_rad")}
             gc.collect()
             with Instrument() as inst:
-                res2 = run_scenario(scenario(name)).result
+                res2 = poise.run(scenario(name)).result
             n = len(res2.log["time_s"])
             st.rtf_instrumented.append(res2.simulated_s / res2.wall_time_s)
             st.physics_us.append(np.array(inst.physics[:n]) / 1e3)
@@ -561,7 +561,7 @@ def profile_integrated(top: int = 8) -> dict:
     gc.collect()
     started = time.perf_counter()
     profiler.enable()
-    outcome = run_scenario(sc)
+    outcome = poise.run(sc)
     profiler.disable()
     wall = time.perf_counter() - started
     ticks = len(outcome.result.log["time_s"])

@@ -14,7 +14,7 @@ Sections (Markdown on stdout, progress on stderr):
    transfer and the SQLite commit of every row, and not the cluster start,
    which is reported apart.
 3. *Engine overhead per run*: the same 24 scenarios through
-   `run_scenario` in this process, one after the other, against the 1-worker
+   `poise.run` in this process, one after the other, against the 1-worker
    sweep; and the sweep's run phase against the sum of the tasks' own wall
    times on the worker. Also the cost of one committed INSERT.
 4. *Memory*: max RSS of each worker process after the sweeps
@@ -108,9 +108,9 @@ def big_plan(quick: bool):  # type: ignore[no-untyped-def]
 def _warm() -> int:
     """Run once on a worker: imports, model compilation (the first run's extra cost)."""
     from poise.config import build_scenario
-    from poise.experiments.run import run_scenario
+    import poise
 
-    run_scenario(build_scenario({"controller": "integrated", "duration_s": 0.2}, "warm"))
+    poise.run(build_scenario({"controller": "integrated", "duration_s": 0.2}, "warm"))
     return os.getpid()
 
 
@@ -154,7 +154,8 @@ def sweep_on_cluster(plan, workers: int, root: Path, memory: dict[str, list[floa
 
 def insert_cost_ms(root: Path, plan) -> float:  # type: ignore[no-untyped-def]
     """Median time of one INSERT + commit of a full row (ms)."""
-    from poise.experiments.sweep import ResultsDB, _row, scenario_columns
+    from poise.experiments.columns import scenario_columns
+    from poise.experiments.sweep.store import ResultsDB, run_row
 
     db = ResultsDB(root / "insert.sqlite")
     db.create()
@@ -164,7 +165,7 @@ def insert_cost_ms(root: Path, plan) -> float:  # type: ignore[no-untyped-def]
         run = plan.runs[i % len(plan.runs)]
         record = {"status": "ok", "error": None, "parameters": scenario_columns(run.scenario), "metrics": metrics,
                   "poise_version": "bench", "wall_time_s": 1.0, "worker": "bench"}
-        row = _row(run, record) | {"run_id": f"{run.run_id}-{i}"}
+        row = run_row(run, record) | {"run_id": f"{run.run_id}-{i}"}
         t = time.perf_counter()
         db.insert(row)
         times.append(time.perf_counter() - t)
@@ -176,7 +177,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="one throughput round, a 100-run big sweep")
     args = parser.parse_args()
-    from poise.experiments.run import run_scenario
+    import poise
     from poise.experiments.sweep import run_sweep
 
     root = Path(tempfile.mkdtemp(prefix="bench-sweep-"))
@@ -191,11 +192,11 @@ def main() -> None:
             for workers in (1, 2):
                 log(f"throughput round {r + 1}/{rounds}, {workers} worker(s), {n} runs")
                 results[workers].append(sweep_on_cluster(plan, workers, root, memory))
-        log(f"direct: {n} runs of run_scenario in this process")
-        run_scenario(plan.runs[0].scenario)  # warm
+        log(f"direct: {n} runs of poise.run in this process")
+        poise.run(plan.runs[0].scenario)  # warm
         t = time.perf_counter()
         for run in plan.runs:
-            run_scenario(run.scenario)
+            poise.run(run.scenario)
         direct_s = time.perf_counter() - t
         insert_ms = insert_cost_ms(root, plan)
 
@@ -222,7 +223,7 @@ def main() -> None:
         one = min((s for s, _ in results[1]), key=lambda s: s.run_phase_s)
         lines += ["## Engine overhead per run (same 24 scenarios)", "",
                   "| route | total (s) | per run (ms) |", "|---|---:|---:|",
-                  f"| `run_scenario` in process, serial | {direct_s:.2f} | {1000 * direct_s / n:.0f} |",
+                  f"| `poise.run` in process, serial | {direct_s:.2f} | {1000 * direct_s / n:.0f} |",
                   (f"| sweep, 1 worker: sum of the tasks' own wall time | {one.task_time_s:.2f} |"
                   f" {1000 * one.task_time_s / n:.0f} |"),
                   f"| sweep, 1 worker: run phase | {one.run_phase_s:.2f} | {1000 * one.run_phase_s / n:.0f} |",

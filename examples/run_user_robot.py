@@ -16,7 +16,8 @@ import sys
 
 from poise.config import build_scenario, registered_name
 from poise.errors import PoiseError
-from poise.experiments.run import metrics_record, run_scenario
+from poise.experiments.run import metrics_record
+import poise
 from poise.robot.model import RobotModel
 from poise.robot.registry import load_robot
 
@@ -40,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
         if not args.no_push:
             fields["push"] = {"peak_n": PAPER_PEAK_N * mass / PAPER_MASS_KG, "duration_s": 0.1, "at_s": 1.0,
                               "body": args.push_at}
-        outcome = run_scenario(build_scenario(fields, args.spec))
+        outcome = poise.run(build_scenario(fields, args.spec))
     except PoiseError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

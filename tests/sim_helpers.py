@@ -5,7 +5,8 @@ from __future__ import annotations
 from functools import lru_cache
 
 from poise.config import build_scenario
-from poise.experiments.run import RunOutcome, run_scenario
+from poise.loop import RunOutcome
+import poise
 
 
 def scenario_fields(controller: str = "open-loop", duration_s: float = 3.0, **extra: object) -> dict:
@@ -17,7 +18,7 @@ def scenario_fields(controller: str = "open-loop", duration_s: float = 3.0, **ex
 def _cached(key: str) -> RunOutcome:
     import json
 
-    return run_scenario(build_scenario(json.loads(key), "test"))
+    return poise.run(build_scenario(json.loads(key), "test"))
 
 
 def run(controller: str = "open-loop", duration_s: float = 3.0, **extra: object) -> RunOutcome:

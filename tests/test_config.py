@@ -7,8 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from poise.config import (ConfigError, PushConfig, build_scenario, load_yaml, parse_ball_flag, parse_push_flag,
-                          validate_section)
+from poise.config import PushConfig, build_scenario, parse_ball_flag, parse_push_flag
+from poise.errors import ConfigError
+from poise.validation import load_yaml, validate_section
 
 
 def test_push_flag_contract() -> None:

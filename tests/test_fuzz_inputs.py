@@ -21,7 +21,8 @@ from hypothesis import strategies as st
 from pydantic import BaseModel
 
 from poise.cli import main
-from poise.config import Scenario, section_model
+from poise.config import Scenario
+from poise.validation import section_model
 
 #: A valid scenario with every section present, for the mutations to spoil.
 BASE = {"duration_s": 2.0, "controller": "zmp",
@@ -220,7 +221,8 @@ YAML_ALPHABET = st.one_of(st.sampled_from(list("{}[],:&*!-?|>#'\"\\ \n\t.%@`") +
                  st.binary(max_size=60)))
 def test_any_file_is_a_scenario_or_one_line_error(content: bytes) -> None:
     """Any file content (YAML-like text, random bytes) is read into a Scenario, or refused with one ConfigError line."""
-    from poise.config import build_scenario, load_yaml
+    from poise.config import build_scenario
+    from poise.validation import load_yaml
     from poise.errors import MESSAGE_CHARS, ConfigError
 
     with tempfile.TemporaryDirectory() as tmp:

@@ -18,7 +18,8 @@ import numpy as np
 import pytest
 
 from poise.config import build_scenario
-from poise.experiments.run import RunOutcome, run_scenario
+from poise.loop import RunOutcome
+import poise
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
 from poise.robot.registry import SPECS, load_robot
@@ -75,7 +76,7 @@ def box_corners(model: mujoco.MjModel, data: mujoco.MjData, geom: str) -> np.nda
 @cache
 def _run(key: str) -> RunOutcome:
     """Run the scenario of these JSON fields."""
-    return run_scenario(build_scenario(json.loads(key), "test"))
+    return poise.run(build_scenario(json.loads(key), "test"))
 
 
 def run(controller: str, push: dict | None = None, duration_s: float = 5.0) -> RunOutcome:

@@ -9,8 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from poise.config import ConfigError, build_scenario, load_yaml
-from poise.experiments.reproduce import FIGURES, PAPER_NUMBERS, SCENARIOS, plan, scenario_file
+from poise.config import build_scenario
+from poise.errors import ConfigError
+from poise.validation import load_yaml
+from poise.experiments.paper import FIGURES, PAPER_NUMBERS
+from poise.experiments.reproduce import SCENARIOS, plan, scenario_file
 
 SHIPPED = sorted(Path(str(SCENARIOS)).glob("*.yaml"))
 

@@ -16,7 +16,8 @@ import pytest
 import yaml
 
 from poise.cli import main
-from poise.config import ConfigError, build_scenario
+from poise.config import build_scenario
+from poise.errors import ConfigError
 from poise.experiments.sweep import plan_sweep, run_sweep
 from poise.robot.registry import SPECS, UnknownRobot, builtin_robots, load_robot, robot_reference
 

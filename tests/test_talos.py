@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from poise.config import build_scenario
-from poise.experiments.run import run_scenario
+import poise
 from poise.robot.registry import load_robot
 from poise.robot.robot_data import RobotDataMissing, example_robot_data_dir
 
@@ -39,7 +39,7 @@ def test_talos_loads_with_both_base_link_meshes() -> None:
 
 def test_talos_stands_open_loop() -> None:
     """Unpushed for 2 s open loop: no fall, CoM within 1 mm, no joint target guarded."""
-    outcome = run_scenario(build_scenario({"robot": str(TALOS), "controller": "open-loop", "duration_s": 2.0}, "t"))
+    outcome = poise.run(build_scenario({"robot": str(TALOS), "controller": "open-loop", "duration_s": 2.0}, "t"))
     com = outcome.result.log["com_true_m"]
     assert not outcome.result.fell
     assert np.abs(com - com[0]).max() < 1e-3
@@ -50,7 +50,7 @@ def test_talos_stands_open_loop() -> None:
 def test_talos_recovers_from_a_modest_pelvis_push(controller: str) -> None:
     """300 N for 0.1 s at the pelvis (19 N·s, 0.21 m/s on 90 kg): zmp and integrated stay up and settle."""
     push = {"peak_n": 300.0, "duration_s": 0.1, "at_s": 0.5, "body": "pelvis"}
-    outcome = run_scenario(build_scenario({"robot": str(TALOS), "controller": controller, "duration_s": 3.0,
+    outcome = poise.run(build_scenario({"robot": str(TALOS), "controller": controller, "duration_s": 3.0,
                                            "push": push}, "t"))
     assert not outcome.result.fell
     assert outcome.metrics["com_dev_max_m"] < 0.04

@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 import yaml
 
-from poise.config import ConfigError, build_scenario
-from poise.experiments.run import run_scenario
+from poise.config import build_scenario
+from poise.errors import ConfigError
+import poise
 from poise.robot.registry import SPECS, load_robot
 from poise.robot.spec import SpecError
 from poise.robot.user_robot import load_robot_spec, servo_problems
@@ -138,7 +139,7 @@ def test_a_spec_file_elsewhere_is_a_scenario_robot(tmp_path: Path, monkeypatch: 
     assert scenario.robot == str(spec_file.resolve())
     assert load_robot(scenario.robot) == load_robot("coman")
     monkeypatch.chdir(Path(__file__).parent)  # the stored path holds from anywhere
-    outcome = run_scenario(scenario)
+    outcome = poise.run(scenario)
     assert not outcome.result.fell
     com = outcome.result.log["com_true_m"]
     assert np.abs(com - com[0]).max() < 2e-3

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from poise.config import build_scenario
-from poise.experiments.run import run_scenario
+import poise
 from poise.experiments.video import across_camera, frames
 
 
@@ -43,7 +43,7 @@ def side_push():  # type: ignore[no-untyped-def]
     """A 90° push from 0.2 s to 0.4 s (the direction the shipped side camera looks along)."""
     scenario = build_scenario({"controller": "zmp", "duration_s": 0.6, "push": {
         "peak_n": 100, "duration_s": 0.2, "at_s": 0.2, "direction_deg": 90}}, "test")
-    return run_scenario(scenario).result
+    return poise.run(scenario).result
 
 
 def test_the_push_is_drawn_while_it_acts(side_push) -> None:  # type: ignore[no-untyped-def]

@@ -10,40 +10,21 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 
 from poise import __version__
+from poise.argument_parser import EXIT_USAGE, OneLineParser
 from poise.errors import MESSAGE_CHARS, PoiseError, clip
 
-EXIT_USAGE = 2
 #: Exit status when the reader of stdout went away (``poise describe | head``): 128 + SIGPIPE, as a shell reports it.
 EXIT_BROKEN_PIPE = 141
 
 
 class UsageError(PoiseError):
     """Bad input from the user: reported as one line, exit status 2."""
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """argparse with one-line errors, taking ``-180,0.1`` as a flag's value, not as an option.
-
-    argparse reads any word that begins with ``-`` as an option unless it is
-    a plain negative number; a value that begins with ``-`` and a digit
-    (``--push -180,0.1``, ``--duration -1e-3``) is a value here, for every
-    flag that takes one (poise has no option spelt with a digit).
-    """
-
-    def __init__(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
-        super().__init__(*args, **kwargs)
-        self._negative_number_matcher = re.compile(r"^-\.?\d")
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        sys.stderr.write(f"{self.prog}: error: {clip(message, MESSAGE_CHARS)} (see '{self.prog} --help')\n")
-        raise SystemExit(EXIT_USAGE)
 
 
 class _Progress:
@@ -89,8 +70,8 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 def _scenario_from_args(args: argparse.Namespace):  # type: ignore[no-untyped-def]
     """The scenario file (if any) with the flags laid over it, validated."""
-    from poise.config import (BallConfig, PushConfig, build_scenario, load_yaml, parse_ball_flag,
-                              parse_push_flag, registered_name, validate_section)
+    from poise.config import BallConfig, PushConfig, build_scenario, parse_ball_flag, parse_push_flag, registered_name
+    from poise.validation import load_yaml, validate_section
 
     fields: dict = {}
     source = "scenario"
@@ -146,7 +127,8 @@ def _video_path(text: str | None) -> Path | None:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from poise.experiments.run import metrics_record, run_scenario, write_run
+    from poise.experiments.run import metrics_record, write_run
+    from poise.loop import run
     from poise.io import check_output_dir
     from poise.robot.registry import load_robot
 
@@ -157,7 +139,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if args.view and not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
         raise UsageError("--view: no display here (DISPLAY is not set); use --video FILE.mp4 to render headless")
     progress = _progress_bar(scenario.duration_s) if sys.stderr.isatty() and not args.json else None
-    outcome = run_scenario(scenario, progress)
+    outcome = run(scenario, progress)
     if progress is not None:
         progress.close()  # type: ignore[attr-defined]
     if video is not None:  # before --out: a video that fails leaves no --out set behind
@@ -388,7 +370,7 @@ def build_parser() -> argparse.ArgumentParser:
     reproduce.add_argument("--video", action="store_true", help="also write MP4s of Fig. 5 (needs the 'video' extra)")
     reproduce.set_defaults(handler=_cmd_reproduce)
 
-    from poise.experiments.sweep import add_parser as add_sweep_parser
+    from poise.experiments.sweep.cli import add_parser as add_sweep_parser
 
     add_sweep_parser(commands)
 

@@ -3,8 +3,7 @@
 A scenario is one simulated run: the robot, the controller, the timing and
 the disturbances. It comes from a YAML file, command-line flags, or both
 (flags override the file). Every error names the field and what it accepts,
-on one line: :func:`one_line_error`. Numbers are :data:`Real` (finite, and
-never a bool: ``duration_s: true`` is refused) or :data:`Whole`; ranges that
+on one line (:mod:`poise.validation`); ranges that
 depend on each other (a push inside the run, a run of at least one control
 period) are checked with the fields they join and named by field.
 """
@@ -12,70 +11,16 @@ period) are checked with the fields they join and named by field.
 from __future__ import annotations
 
 import math
-import typing
-from pathlib import Path
-from typing import Annotated, Literal
+from typing import Literal
 
-from pydantic import (AllowInfNan, BaseModel, BeforeValidator, ConfigDict, Field, Strict, ValidationError, field_validator,
-                      model_validator)
+from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
 
-from poise.errors import ConfigError, clip, quote
-from poise.yaml_file import read_yaml
+from poise.errors import ConfigError, quote
+from poise.validation import MAX_SEED, FieldProblem, Real, StrictModel, Whole, one_line_error
 
 
 
-def _number_from_text(kind: type) -> BeforeValidator:
-    """Text that spells a number (a flag's ``180``) as that number; any other value left as it is."""
-
-    def convert(value: object) -> object:
-        if isinstance(value, str):
-            try:
-                return kind(value)
-            except ValueError:
-                pass  # not a number: the strict type refuses it with its own message
-        return value
-
-    return BeforeValidator(convert)
-
-
-#: A finite real number: an int, a float or text spelling one; never a bool, NaN or an infinity.
-Real = Annotated[float, Strict(), AllowInfNan(False), _number_from_text(float)]
-#: A whole number: an int or text spelling one; never a bool or a float.
-Whole = Annotated[int, Strict(), _number_from_text(int)]
-#: Largest seed: what an SQLite INTEGER column (the sweep's ``seed``) holds.
-MAX_SEED = 2**63 - 1
-
-
-class _OneLineConstruction(type(BaseModel)):  # pydantic's model metaclass
-    """Models built by calling the class (``Scenario(duration_s=-1)``) report a bad field as
-    :func:`one_line_error` does, a :class:`~poise.errors.ConfigError`. Validation from data
-    (``model_validate``, nested sections) does not pass through here and keeps pydantic's error."""
-
-    def __call__(cls, *args: object, **fields: object) -> BaseModel:
-        try:
-            return super().__call__(*args, **fields)
-        except ValidationError as error:
-            raise one_line_error(error, cls.__name__, cls) from None
-
-
-class _Strict(BaseModel, metaclass=_OneLineConstruction):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class FieldProblem(ValueError):
-    """A model validator's complaint about one of its fields (``field``: a dotted path inside the model).
-
-    Its text is ``field: message``, so that pydantic's own report names the
-    field too; :func:`one_line_error` puts ``field`` on the path instead.
-    """
-
-    def __init__(self, field: str, message: str) -> None:
-        super().__init__(f"{field}: {message}")
-        self.field = field
-        self.message = message
-
-
-class PushConfig(_Strict):
+class PushConfig(StrictModel):
     """A horizontal force on a point of the robot.
 
     ``direction_deg``: 0 pushes the robot forward (+x), 90 to its left (+y),
@@ -125,7 +70,7 @@ class PushConfig(_Strict):
         return self.peak_n * (self.duration_s - self.ramp_s)
 
 
-class BallConfig(_Strict):
+class BallConfig(StrictModel):
     """A ball thrown horizontally at the robot (a free body that really collides).
 
     It flies straight (no gravity on it) and reaches the aimed point at ``at_s``.
@@ -166,7 +111,7 @@ def registered_name(name: str, what: Literal["robot", "controller"], flag: str) 
         raise ConfigError(f"{flag}: {error}") from None
 
 
-class SensorFaultConfig(_Strict):
+class SensorFaultConfig(StrictModel):
     """A sensor glitch: for ``duration_s`` from ``at_s`` one reading is NaN or jumps.
 
     ``reading`` names a field of :class:`poise.robot.sensors.SensorReadings`;
@@ -181,7 +126,7 @@ class SensorFaultConfig(_Strict):
     magnitude: Real = Field(default=1.0, description="added by a spike, in the reading's unit")
 
 
-class MismatchConfig(_Strict):
+class MismatchConfig(StrictModel):
     """How the simulated robot differs from the controller's model (the controller is not told).
 
     Each factor scales the simulated model only: ``mass_scale`` every robot
@@ -197,7 +142,7 @@ class MismatchConfig(_Strict):
     stiffness_scale: Real = Field(default=1.0, ge=0.2, le=10.0)
 
 
-class SensorNoiseConfig(_Strict):
+class SensorNoiseConfig(StrictModel):
     """Gaussian noise (standard deviations) on every sample, and a delay, of the readings."""
 
     encoder_rad: Real = Field(default=0.0, ge=0, le=0.1)
@@ -209,7 +154,7 @@ class SensorNoiseConfig(_Strict):
     delay_s: Real = Field(default=0.0, ge=0, le=0.1, description="every reading arrives this late (s)")
 
 
-class Scenario(_Strict):
+class Scenario(StrictModel):
     """One run."""
 
 
@@ -305,61 +250,6 @@ def _lower_bound(model: type[BaseModel], field: str) -> float:
     return next((m.ge for m in model.model_fields[field].metadata if getattr(m, "ge", None) is not None), 0.0)
 
 
-def section_model(annotation: object) -> type[BaseModel] | None:
-    """The pydantic model of a section's annotation (``PushConfig | None`` → PushConfig), else None."""
-    candidates = typing.get_args(annotation) or (annotation,)
-    for candidate in candidates:
-        if isinstance(candidate, type) and issubclass(candidate, BaseModel):
-            return candidate
-    return None
-
-
-def _model_at(model: type[BaseModel] | None, loc: tuple[int | str, ...]) -> type[BaseModel] | None:
-    """The model that holds the field at ``loc`` (``("push", "duraton_s")`` → PushConfig)."""
-    for part in loc[:-1]:
-        if model is None:
-            return None
-        if isinstance(part, str):
-            info = model.model_fields.get(part)
-            model = section_model(info.annotation) if info is not None else None
-    return model
-
-
-def one_line_error(error: ValidationError, source: str, model: type[BaseModel] | None = None) -> ConfigError:
-    """The first validation problem as ``source: field.path: message (got value)``.
-
-    An unknown field is reported before anything else (a misspelt field also
-    leaves the right one missing: the typo is the news); with ``model`` given,
-    the message lists the fields it has. A value is quoted short (:func:`quote`).
-    """
-    first = min(error.errors(), key=lambda e: e["type"] != "extra_forbidden")
-    loc = tuple(first["loc"])
-    problem = first.get("ctx", {}).get("error")
-    path = [clip(str(p)) for p in loc] + ([problem.field] if isinstance(problem, FieldProblem) else [])
-    field = ".".join(path) or "(top level)"
-    message = problem.message if isinstance(problem, FieldProblem) else first["msg"].removeprefix("Value error, ")
-    got = first.get("input")
-    got_text = "" if isinstance(got, dict) or isinstance(problem, FieldProblem) else f" (got {quote(got)})"
-    if first["type"] == "extra_forbidden":
-        holder = _model_at(model, loc)
-        message = "unknown field" + (f"; fields here: {', '.join(holder.model_fields)}" if holder else "")
-        got_text = ""
-    elif isinstance(got, str) and quote(got) in message:
-        got_text = ""  # the message quotes the value already
-    return ConfigError(f"{source}: {field}: {message}{got_text}")
-
-
-def load_yaml(path: Path) -> dict:
-    """Read a YAML mapping through :func:`poise.yaml_file.read_yaml`: its limits, one-line errors."""
-    path = Path(path)
-    data = read_yaml(path)
-    if data is None:
-        return {}
-    if not isinstance(data, dict):
-        raise ConfigError(f"{clip(str(path), 200)}: must be a mapping of scenario fields, not {type(data).__name__}")
-    return data
-
-
 def build_scenario(fields: dict, source: str) -> Scenario:
     """Validate a scenario, turning pydantic's report into one line."""
     try:
@@ -398,11 +288,3 @@ def parse_ball_flag(text: str) -> dict:
     """``--ball MASS_KG,SPEED_M_S[,at=T_S][,direction=DEG][,body=NAME][,radius=M]``."""
     return _parse_flag(text, "--ball", ("mass_kg", "speed_m_s"),
                        {"at": "at_s", "direction": "direction_deg", "body": "body", "radius": "radius_m"})
-
-
-def validate_section(model: type[BaseModel], fields: dict, source: str) -> BaseModel:
-    """Validate one section (e.g. a push from a flag) with a one-line error naming ``source``."""
-    try:
-        return model.model_validate(fields)
-    except ValidationError as error:
-        raise one_line_error(error, source, model) from None

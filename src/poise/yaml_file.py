@@ -143,7 +143,7 @@ def parse_yaml(text: str, source: str) -> object:
 
 
 def read_yaml(path: Path | str) -> object:
-    """Read a YAML file under the limits above (any top-level value; see :func:`poise.config.load_yaml`)."""
+    """Read a YAML file under the limits above (any top-level value; see :func:`poise.validation.load_yaml`)."""
     path = Path(path)
     source = clip(str(path), 200)
     return parse_yaml(_decode(_read_bytes(path, source), source), source)

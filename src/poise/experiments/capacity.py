@@ -32,13 +32,19 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
+import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
 from poise.config import build_scenario
-from poise.experiments.run import json_ready, run_scenario
+from poise.experiments.plots import _pyplot
+from poise.experiments.run import json_ready
+from poise.loop import run
 from poise.io import atomic_output
 from poise.physics import half_sine_weight, held_force_bound_n, impulse_bound_ns, pendulum_rate
+from poise.robot.info import robot_info
+from poise.sim.disturbances import resolve_point
+from poise.sim.simulator import build_models
 
 FloatArray = NDArray[np.float64]
 
@@ -136,7 +142,7 @@ def push_section(size: float, direction_deg: float, settings: CapacitySettings) 
 def _survives(robot: str, controller: str, direction_deg: float, size: float, settings: CapacitySettings) -> bool:
     scenario = build_scenario({"robot": robot, "controller": controller, "duration_s": settings.run_s,
                                "push": push_section(size, direction_deg, settings)}, "capacity")
-    return not run_scenario(scenario).result.fell
+    return not run(scenario).result.fell
 
 
 def direction_capacity(robot: str, controller: str, direction_deg: float, settings: CapacitySettings) -> float:
@@ -170,10 +176,14 @@ class SupportGeometry:
         """d(θ): from the CoM's projection to the polygon's edge along θ (m)."""
         return ray_to_edge(self.com_xy_m, self.polygon_m, math.radians(direction_deg))
 
+    def ankle_bound_ns(self, direction_deg: float) -> float:
+        """m·ω·d(θ): the largest impulse at the CoM's height the ankle strategy recovers along θ (N·s)."""
+        return impulse_bound_ns(self.mass_kg, self.com_height_m, self.reach_m(direction_deg), self.com_height_m)
+
     def impulse_bounds_ns(self, direction_deg: float, duration_s: float) -> tuple[float, float, float]:
         """(at the CoM's height, at the push's height, at the push's height for a half sine of ``duration_s``)."""
         d = self.reach_m(direction_deg)
-        at_com = impulse_bound_ns(self.mass_kg, self.com_height_m, d, self.com_height_m)
+        at_com = self.ankle_bound_ns(direction_deg)
         at_push = impulse_bound_ns(self.mass_kg, self.com_height_m, d, self.push_height_m)
         weight = half_sine_weight(duration_s, pendulum_rate(self.com_height_m))
         return at_com, at_push, at_push / weight
@@ -188,12 +198,6 @@ class SupportGeometry:
 
 def support_geometry(robot: str, body: str | None) -> SupportGeometry:
     """The bounds' view of ``robot`` standing, pushed at ``body`` (None: its default push point)."""
-    import mujoco
-
-    from poise.robot.info import robot_info
-    from poise.sim.disturbances import resolve_point
-    from poise.sim.simulator import build_models
-
     _, ctl = build_models(build_scenario({"robot": robot}, "capacity"))
     info = robot_info(ctl, 0.005)
     data = ctl.standing_data()
@@ -291,8 +295,6 @@ _BOUND_CURVES = {
 
 def polar_plot(result: dict, path: Path) -> None:
     """Every controller's capacity and the physical bounds on one polar plot."""
-    from poise.experiments.plots import _pyplot
-
     plt = _pyplot()
     theta = np.radians(np.array(result["directions_deg"] + [result["directions_deg"][0]]))
     closed = lambda values: np.array(list(values) + [values[0]])  # noqa: E731

@@ -7,9 +7,13 @@ from pathlib import Path
 
 import numpy as np
 
+from poise.experiments.capacity import polar_plot
 from poise.experiments.metrics import along
+from poise.experiments.paper import FIGURES
 from poise.experiments.plots import _pyplot, overlay_figure, shade_disturbance
+from poise.experiments.video import VideoUnavailable, snapshot_strip, write_video
 from poise.io import atomic_output
+from poise.physics import capture_point, pendulum_rate
 
 
 def zmp_figure(results, path: Path, title: str) -> None:  # type: ignore[no-untyped-def]
@@ -20,7 +24,7 @@ def zmp_figure(results, path: Path, title: str) -> None:  # type: ignore[no-unty
     theta = results[0].scenario.disturbance_direction_deg
     d = np.array([math.cos(math.radians(theta)), math.sin(math.radians(theta))])
     extent = info.support_polygon_m @ d
-    omega = math.sqrt(9.81 / info.com_height_m)
+    omega = pendulum_rate(info.com_height_m)
     for ax in (ax_zmp, ax_cp):
         ax.axhline(extent.max(), color="k", lw=0.8, ls="--")
         ax.axhline(extent.min(), color="k", lw=0.8, ls="--")
@@ -29,7 +33,7 @@ def zmp_figure(results, path: Path, title: str) -> None:  # type: ignore[no-unty
         log = result.log
         label = result.scenario.controller + (" (fell)" if result.fell else "")
         ax_zmp.plot(log["time_s"], along(log["zmp_est_m"], theta), lw=0.9, label=label)
-        capture = along(log["com_true_m"], theta) + along(log["com_velocity_true_m_s"], theta) / omega
+        capture = capture_point(along(log["com_true_m"], theta), along(log["com_velocity_true_m_s"], theta), omega)
         ax_cp.plot(log["time_s"], capture, lw=1.0, label=label)
     ax_zmp.set_ylabel("ZMP from F/T (m)")
     ax_cp.set_ylabel("capture point (m)")
@@ -45,8 +49,6 @@ def zmp_figure(results, path: Path, title: str) -> None:  # type: ignore[no-unty
 
 def figure_files(reproduction, out_dir: Path, video: bool) -> list[Path]:  # type: ignore[no-untyped-def]
     """Write every figure of the reproduction into ``out_dir/figures``; returns the paths."""
-    from poise.experiments.reproduce import FIGURES
-
     folder = Path(out_dir) / "figures"
     folder.mkdir(parents=True, exist_ok=True)
     written = []
@@ -63,8 +65,6 @@ def figure_files(reproduction, out_dir: Path, video: bool) -> list[Path]:  # typ
         written.append(path)
     written += _ball_media(reproduction, folder, video)
     if reproduction.capacity is not None:
-        from poise.experiments.capacity import polar_plot
-
         path = folder / "capacity.png"
         polar_plot(reproduction.capacity, path)
         written.append(path)
@@ -73,8 +73,6 @@ def figure_files(reproduction, out_dir: Path, video: bool) -> list[Path]:  # typ
 
 def _ball_media(reproduction, folder: Path, video: bool) -> list[Path]:  # type: ignore[no-untyped-def]
     """Fig. 5's snapshot strips (with and without the stabilizer) and, with --video, MP4s."""
-    from poise.experiments.video import VideoUnavailable, snapshot_strip, write_video
-
     written = []
     for controller in ("integrated", "open-loop"):
         outcome = reproduction.outcomes.get(("fig5", controller))

@@ -13,7 +13,17 @@ from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
 
+from poise.control.attitude import AttitudeParams
+from poise.control.zmp import ZmpParams
+from poise.experiments.capacity import support_geometry
+from poise.experiments.paper import FIGURES
+from poise.experiments.summary import summary_lines
+from poise.experiments.why import ball_transfer
 from poise.io import atomic_output
+from poise.robot.estimator import EstimatorParams
+from poise.robot.ik import IkParams
+from poise.robot.limits import Limits
+from poise.robot.wrench import WrenchLimits
 
 _STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; color: #222; line-height: 1.45; }
@@ -76,9 +86,6 @@ def _outcome_cell(ours: object, fell: object, paper: object, unit: str) -> str:
 
 def _placement_notes(reproduction) -> str:  # type: ignore[no-untyped-def]
     """Where the soft push is applied and why, and what the ball passes on: computed, not written."""
-    from poise.experiments.capacity import support_geometry
-    from poise.experiments.why import ball_transfer
-
     items = []
     soft = reproduction.outcomes.get(("fig4", "integrated"))
     if soft is not None:
@@ -118,31 +125,29 @@ def _versions() -> str:
 
 
 def _limits_table(reproduction) -> str:  # type: ignore[no-untyped-def]
-    """Each disturbance against the ankle strategy's capture-point bound in its direction."""
-    from poise.experiments.reproduce import FIGURES
+    """Each disturbance against the ankle strategy's capture-point bound in its direction.
 
+    The bound m·ω·d and the push point's height h come from
+    :class:`~poise.experiments.capacity.SupportGeometry`; a disturbance of
+    impulse J at h turns the robot about its ankles as J·h/z would at the CoM's height z.
+    """
     rows, seen = [], set()
     for figure in FIGURES:
         outcome = next((o for (f, _), o in reproduction.outcomes.items() if f == figure.key), None)
         if outcome is None or figure.scenario in seen:
             continue
         seen.add(figure.scenario)
-        result = outcome.result
-        sc, info = result.scenario, result.info
-        theta = math.radians(sc.disturbance_direction_deg)
-        d = (math.cos(theta), math.sin(theta))
-        reach = max(p[0] * d[0] + p[1] * d[1] for p in info.support_polygon_m)
-        omega = math.sqrt(9.81 / info.com_height_m)
-        bound = info.mass_kg * omega * reach
+        sc = outcome.result.scenario
         if sc.push is not None:
-            impulse = sc.push.impulse_ns
-            height = _push_height(result, sc.push.body)
+            impulse, body = sc.push.impulse_ns, sc.push.body
             what = f"push {sc.push.peak_n:g} N, {sc.push.shape}, {sc.push.duration_s:g} s at {sc.push.body}"
         else:
-            impulse = sc.ball.mass_kg * sc.ball.speed_m_s
-            height = _push_height(result, sc.ball.body)
+            impulse, body = sc.ball.mass_kg * sc.ball.speed_m_s, sc.ball.body
             what = f"ball {sc.ball.mass_kg:g} kg at {sc.ball.speed_m_s:g} m/s at {sc.ball.body}"
-        at_com = impulse * height / info.com_height_m
+        geometry = support_geometry(sc.robot, body)
+        height = geometry.push_height_m
+        bound = geometry.ankle_bound_ns(sc.disturbance_direction_deg)
+        at_com = impulse * height / geometry.com_height_m
         rows.append(f"<tr><td>{html.escape(what)}</td><td class=num>{impulse:.1f}</td><td class=num>{height:.2f}</td>"
                     f"<td class=num>{at_com:.1f}</td><td class=num>{bound:.1f}</td>"
                     f"<td class=num>{100 * at_com / bound:.0f} %</td></tr>")
@@ -151,28 +156,7 @@ def _limits_table(reproduction) -> str:  # type: ignore[no-untyped-def]
             "<th>ankle bound m·ω·d (N·s)</th><th>share of the bound</th></tr>" + "".join(rows) + "</table>")
 
 
-def _push_height(result, body: str | None) -> float:  # type: ignore[no-untyped-def]
-    """Height of the push point in the standing posture (m)."""
-    import mujoco
-
-    from poise.sim.disturbances import resolve_point
-    from poise.sim.simulator import build_models
-
-    robot = build_models(result.scenario)[1]
-    data = robot.standing_data()
-    point = resolve_point(robot.model, robot.spec, body, "body")
-    mujoco.mj_kinematics(robot.model, data)
-    return float(point.world(data)[2])
-
-
 def _parameters() -> str:
-    from poise.control.attitude import AttitudeParams
-    from poise.control.zmp import ZmpParams
-    from poise.robot.estimator import EstimatorParams
-    from poise.robot.ik import IkParams
-    from poise.robot.limits import Limits
-    from poise.robot.wrench import WrenchLimits
-
     blocks = []
     for cls in (ZmpParams, AttitudeParams, EstimatorParams, IkParams, WrenchLimits, Limits):
         fields = ", ".join(f"{k} = {v!r}" for k, v in dataclasses.asdict(cls()).items())
@@ -180,11 +164,13 @@ def _parameters() -> str:
     return "<ul>" + "".join(blocks) + "</ul>"
 
 
-def write_report(reproduction, out_dir: Path, quick: bool, files: list[Path]) -> Path:  # type: ignore[no-untyped-def]
-    """Write ``out_dir/report.html`` atomically and return its path."""
-    from poise.experiments.reproduce import FIGURES, results_document
-    from poise.experiments.summary import summary_lines
+def write_report(reproduction, document: dict[str, object], out_dir: Path, quick: bool,  # type: ignore[no-untyped-def]
+                 files: list[Path]) -> Path:
+    """Write ``out_dir/report.html`` atomically and return its path.
 
+    ``document`` is the reproduction's ``results.json``
+    (:func:`poise.experiments.reproduce.results_document`): the report says what it says.
+    """
     out_dir = Path(out_dir)
     figures = out_dir / "figures"
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>poise: reproduction</title>"
@@ -198,7 +184,6 @@ def write_report(reproduction, out_dir: Path, quick: bool, files: list[Path]) ->
     if quick:
         parts.append("<p class=note>A <b>quick</b> run: the paper's figures only, 3.5 s of simulation each.</p>")
 
-    document = results_document(reproduction, quick)
     parts.append("<h2>What the runs show</h2><ul>" + "".join(
         f"<li>{html.escape(line)}</li>" for line in summary_lines(document)) + "</ul>")
     parts.append("<h2>The paper's numbers beside ours</h2><table><tr><th>quantity</th><th>paper</th>"

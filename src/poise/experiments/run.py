@@ -10,8 +10,8 @@ from pathlib import Path
 
 import yaml
 
+from poise.experiments.plots import plot_run
 from poise.loop import RunOutcome
-from poise.loop import run as run_scenario  # noqa: F401 - callers renamed once the experiments branch is in
 from poise.sim.log import CHANNELS, save_log
 
 
@@ -45,8 +45,6 @@ def write_run(outcome: RunOutcome, out_dir: Path) -> list[Path]:
     Everything is written into a staging folder first and moved into place at
     the end, so an interrupted run leaves no partial set behind.
     """
-    from poise.experiments.plots import plot_run
-
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     names = ["log.npz", "scenario.yaml", "plot.png", "metrics.json"]

@@ -13,12 +13,15 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
+import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
 from poise.experiments.capacity import SupportGeometry, support_geometry
 from poise.experiments.metrics import contact_onset_s
 from poise.experiments.run import RunOutcome
+from poise.physics import GRAVITY_M_S2
+from poise.sim.simulator import build_models
 
 FloatArray = NDArray[np.float64]
 
@@ -50,10 +53,6 @@ def fall_story(outcome: RunOutcome) -> str:
 
 def _energies(outcome: RunOutcome) -> tuple[FloatArray, FloatArray]:
     """(time (s), mechanical energy above the first sample's (J)) from the logged configurations."""
-    import mujoco
-
-    from poise.sim.simulator import build_models
-
     log = outcome.result.log
     model = build_models(outcome.result.scenario)[0].model
     model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
@@ -72,8 +71,6 @@ def _energies(outcome: RunOutcome) -> tuple[FloatArray, FloatArray]:
 def rebound_energy(outcome: RunOutcome) -> str:
     """The rocking's energy: above standing at its first turn, what the landing on the other edge took, and
     what tipping over that edge costs from standing, m·g·(√(z² + d²) − z), d from the CoM to that edge."""
-    from poise.physics import GRAVITY_M_S2
-
     log, scenario, info = outcome.result.log, outcome.result.scenario, outcome.result.info
     time_s, energy = _energies(outcome)
     after = _after_onset(outcome)

@@ -37,9 +37,10 @@ from pathlib import Path
 from typing import Literal
 
 import mujoco
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import Field, ValidationError, field_validator, model_validator
 
-from poise.config import ConfigError, load_yaml
+from poise.errors import ConfigError
+from poise.validation import StrictModel, load_yaml
 from poise.robot.outfit import Drive, Outfit, SoleBuild, outfit
 from poise.robot.robot_data import example_robot_data_dir
 from poise.robot.spec import FootSpec, PushPoint, RobotSpec, SpecError
@@ -50,11 +51,7 @@ from poise.robot.urdf import load_urdf
 ERD_PREFIX = "example-robot-data:"
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class ImuFields(_Strict):
+class ImuFields(StrictModel):
     """The pelvis IMU: its site (axes = the pelvis's) and its three sensors."""
 
     site: str
@@ -63,7 +60,7 @@ class ImuFields(_Strict):
     acc_sensor: str
 
 
-class FootFields(_Strict):
+class FootFields(StrictModel):
     """One foot (see :class:`~poise.robot.spec.FootSpec`)."""
 
     sole_body: str
@@ -85,21 +82,21 @@ class FootFields(_Strict):
         return extent
 
 
-class FeetFields(_Strict):
+class FeetFields(StrictModel):
     """Left then right."""
 
     left: FootFields
     right: FootFields
 
 
-class PushPointFields(_Strict):
+class PushPointFields(StrictModel):
     """A push target: a site of a body, or the body's CoM."""
 
     body: str
     site: str | None = None
 
 
-class DriveFields(_Strict):
+class DriveFields(StrictModel):
     """A position servo for every joint whose name matches ``joints`` (a regular expression)."""
 
     joints: str
@@ -120,7 +117,7 @@ class DriveFields(_Strict):
         return pattern
 
 
-class SoleFields(_Strict):
+class SoleFields(StrictModel):
     """Where poise puts a foot's sole (see :class:`~poise.robot.outfit.SoleBuild`)."""
 
     ankle_body: str
@@ -130,14 +127,14 @@ class SoleFields(_Strict):
     thickness_m: float = Field(default=0.02, gt=0, le=0.2)
 
 
-class SolesFields(_Strict):
+class SolesFields(StrictModel):
     """Left then right."""
 
     left: SoleFields
     right: SoleFields
 
 
-class StandFields(_Strict):
+class StandFields(StrictModel):
     """The keyframe to solve (see :class:`~poise.robot.stand.StandBuild`)."""
 
     com_height_m: float = Field(gt=0, le=3)
@@ -146,7 +143,7 @@ class StandFields(_Strict):
     com_x_m: float | None = None
 
 
-class BuildFields(_Strict):
+class BuildFields(StrictModel):
     """What poise adds to the model (see :class:`~poise.robot.outfit.Outfit`)."""
 
     drives: list[DriveFields] = Field(min_length=1)
@@ -171,7 +168,7 @@ class BuildFields(_Strict):
         )
 
 
-class RobotFile(_Strict):
+class RobotFile(StrictModel):
     """A robot spec file."""
 
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
