@@ -38,14 +38,13 @@ always feasible, and no sample is ever ``qp_infeasible``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from poise.control.base import Stabilizer
-from poise.physics import GRAVITY_M_S2
+from poise.physics import pendulum_rate
 from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.plan import ReferencePlan
 
@@ -100,7 +99,7 @@ class DcmStabilizer(Stabilizer):
         self.params = params or DcmParams()
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
-        self.omega = math.sqrt(GRAVITY_M_S2 / info.com_height_m)
+        self.omega = pendulum_rate(info.com_height_m)
         self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m)
         self.capture_point_ref_m = state.com_m[:2].copy()  # at rest ξ = c
         self.capture_point_m = self.capture_point_ref_m.copy()
