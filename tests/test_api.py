@@ -153,3 +153,21 @@ def test_a_registered_stabilizer_runs_by_name_with_its_metrics() -> None:
             poise.register_controller(int)  # type: ignore[arg-type]
     finally:
         CONTROLLERS.pop("test-hold-still", None)
+
+
+@pytest.mark.parametrize("actuation", ["series-elastic", "stiff"])
+def test_a_users_wild_targets_never_reach_the_joints(actuation: str) -> None:
+    """NaN, 1e308 and far-out-of-range targets from a program of one's own: the last guard holds every joint
+    inside its range and speed limit, and counts each period it stepped in."""
+    sim = poise.Simulator(poise.Scenario(duration_s=0.1, actuation=actuation))
+    sim.reset()
+    joints = sim.sim_robot.model.nu
+    low, high = sim.sim_robot.joint_range[:, 0], sim.sim_robot.joint_range[:, 1]
+    for wild in (np.full((1, joints), np.nan), np.full((1, joints), 1e308), np.full((1, joints), -50.0)):
+        sim.step(poise.JointTargets(wild))
+    log = sim.result().log
+    applied = log["joint_targets_rad"]
+    assert np.isfinite(applied).all()
+    assert (applied >= low - 1e-12).all() and (applied <= high + 1e-12).all()
+    assert log["target_guarded"].sum() == 3
+    assert np.isfinite(log["qpos"]).all() and not sim.result().fell
