@@ -171,3 +171,22 @@ def test_a_users_wild_targets_never_reach_the_joints(actuation: str) -> None:
     assert (applied >= low - 1e-12).all() and (applied <= high + 1e-12).all()
     assert log["target_guarded"].sum() == 3
     assert np.isfinite(log["qpos"]).all() and not sim.result().fell
+
+
+def test_the_stages_name_what_they_were_handed_by_mistake() -> None:
+    """Swapped or wrong arguments are one-line ConfigErrors naming the parameter and what it takes."""
+    with pytest.raises(poise.ConfigError, match="^scenario: expected a poise.Scenario or a mapping"):
+        poise.Simulator("coman")  # type: ignore[arg-type]
+    with pytest.raises(poise.ConfigError, match="^scenario: duration_s: Input should be greater than 0"):
+        poise.Simulator({"duration_s": -1})
+    with pytest.raises(poise.ConfigError, match=r"^BalancePipeline: robot: expected a poise.RobotSetup"):
+        poise.BalancePipeline("coman")  # type: ignore[arg-type]
+    sim = poise.Simulator({"duration_s": 0.1})
+    readings = sim.reset()
+    pipeline = poise.BalancePipeline(sim.robot)
+    with pytest.raises(poise.ConfigError, match=r"^BalancePipeline.step: readings: expected poise.SensorReadings"):
+        pipeline.step(pipeline.standing_targets())  # type: ignore[arg-type]
+    with pytest.raises(poise.ConfigError, match=r"^Simulator.step: targets: expected poise.JointTargets"):
+        sim.step(readings)  # type: ignore[arg-type]
+    with pytest.raises(poise.UnknownNameError, match="unknown controller 'nope'; available: open-loop"):
+        poise.BalancePipeline(sim.robot, "nope")

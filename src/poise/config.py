@@ -11,6 +11,7 @@ period) are checked with the fields they join and named by field.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Literal
 
 from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
@@ -248,6 +249,15 @@ class Scenario(StrictModel):
 def _lower_bound(model: type[BaseModel], field: str) -> float:
     """The ``ge`` bound of a model's field (0 if it has none)."""
     return next((m.ge for m in model.model_fields[field].metadata if getattr(m, "ge", None) is not None), 0.0)
+
+
+def as_scenario(scenario: object, source: str = "scenario") -> Scenario:
+    """A :class:`Scenario` as it is; a mapping of its fields validated (one line naming ``source``); else a ConfigError."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, Mapping):
+        return build_scenario(dict(scenario), source)
+    raise ConfigError(f"{source}: expected a poise.Scenario or a mapping of its fields, got {type(scenario).__name__}")
 
 
 def build_scenario(fields: dict, source: str) -> Scenario:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.config import Scenario, build_scenario
+from poise.config import Scenario, as_scenario
 from poise.control.base import Stabilizer
 from poise.pipeline import BalancePipeline
 from poise.sim.simulator import RunResult, Simulator, run_metrics
@@ -50,8 +50,7 @@ def run(scenario: Scenario | Mapping[str, object], controller: Stabilizer | None
     Raises:
         poise.errors.ConfigError: scenario fields out of range (one line naming the field).
     """
-    if not isinstance(scenario, Scenario):
-        scenario = build_scenario(dict(scenario), "scenario")
+    scenario = as_scenario(scenario)
     sim = Simulator(scenario)
     pipeline = BalancePipeline(sim.robot, controller if controller is not None else scenario.controller,
                                robust_strength=scenario.robust_strength, robust_mode=scenario.robust_mode)

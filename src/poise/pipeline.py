@@ -20,6 +20,7 @@ import time
 
 from poise.control.base import Stabilizer
 from poise.control.registry import make_controller
+from poise.errors import ConfigError
 from poise.robot.estimator import Estimator
 from poise.robot.ik import LegIK
 from poise.robot.info import robot_info
@@ -49,6 +50,9 @@ class BalancePipeline:
 
     def __init__(self, robot: RobotSetup, controller: str | Stabilizer = "open-loop", *,
                  robust_strength: float | None = None, robust_mode: str | None = None) -> None:
+        if not isinstance(robot, RobotSetup):
+            raise ConfigError(f"BalancePipeline: robot: expected a poise.RobotSetup (Simulator.robot), got"
+                              f" {type(robot).__name__}")
         self.robot = robot
         self.model = RobotModel(robot.spec, robot.spec.compile())
         self.controller = controller if isinstance(controller, Stabilizer) else make_controller(
@@ -68,6 +72,9 @@ class BalancePipeline:
 
     def step(self, readings: SensorReadings) -> JointTargets:
         """The joint targets for this control period, with the report of how they were made."""
+        if not isinstance(readings, SensorReadings):
+            raise ConfigError(f"BalancePipeline.step: readings: expected poise.SensorReadings (what Simulator.step"
+                              f" returns), got {type(readings).__name__}")
         if not self.started:
             if self.estimator.plausibility.fault(readings) is not None:
                 return self.standing_targets()

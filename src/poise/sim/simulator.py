@@ -28,6 +28,7 @@ nothing the simulator knows reaches a controller except the readings.
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from functools import cached_property
 
@@ -35,7 +36,8 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.config import Scenario
+from poise.config import Scenario, as_scenario
+from poise.errors import ConfigError
 from poise.experiments.metrics import compute_metrics, contact_onset_s
 from poise.geometry import signed_distance
 from poise.robot.actuation import StiffJoints, add_stiff_joints
@@ -130,15 +132,15 @@ class Simulator:
         sim.metrics()["fell"]
 
     Args:
-        scenario: the validated scenario: robot, timing, disturbances, mismatch, sensors.
+        scenario: the scenario, or its fields (validated here): robot, timing, disturbances, mismatch, sensors.
 
     Attributes:
         robot: the robot as a controller connects to it (its spec, periods and actuation).
         sim_robot: the simulated robot (mismatched, with any ball and stiff motors).
     """
 
-    def __init__(self, scenario: Scenario) -> None:
-        self.scenario = scenario
+    def __init__(self, scenario: Scenario | Mapping[str, object]) -> None:
+        self.scenario = scenario = as_scenario(scenario)
         self.sim_robot, self._nominal = build_models(scenario)
         self.robot = RobotSetup(self._nominal.spec, scenario.control_dt_s, scenario.physics_dt_s, scenario.actuation)
         model, spec = self.sim_robot.model, self.sim_robot.spec
@@ -196,10 +198,14 @@ class Simulator:
 
         Raises:
             RuntimeError: before :meth:`reset`, or after the run is ``done``.
+            ConfigError: targets that are no JointTargets.
             ValueError: targets of the wrong shape for this robot and actuation.
         """
         if self.data is None or self.done:
             raise RuntimeError("Simulator.step needs reset() first, and no step once done")
+        if not isinstance(targets, JointTargets):
+            raise ConfigError(f"Simulator.step: targets: expected poise.JointTargets (what BalancePipeline.step"
+                              f" returns), got {type(targets).__name__}")
         sc, sim, data, stiff = self.scenario, self.sim_robot, self.data, self._stiff
         guarded_before = self._guard.interventions
         commands = self._commands(targets)
