@@ -1,1 +1,1 @@
-"""Simulation: the closed loop in MuJoCo, disturbances, falls, ground truth and the log."""
+"""The simulated robot: MuJoCo physics stepped per control period, disturbances, sensors, falls, ground truth, the log."""
