@@ -190,3 +190,18 @@ def test_the_stages_name_what_they_were_handed_by_mistake() -> None:
         sim.step(readings)  # type: ignore[arg-type]
     with pytest.raises(poise.UnknownNameError, match="unknown controller 'nope'; available: open-loop"):
         poise.BalancePipeline(sim.robot, "nope")
+
+
+@pytest.mark.parametrize("actuation", ["series-elastic", "stiff"])
+def test_a_second_reset_starts_the_same_run_again(actuation: str) -> None:
+    """reset() after a run (the stiff motors' targets moved the model meanwhile) repeats it bit for bit."""
+    sim = poise.Simulator(poise.Scenario(duration_s=0.8, actuation=actuation, push=PAPER_PUSH))
+    logs = []
+    for _ in range(2):
+        readings = sim.reset()
+        pipeline = poise.BalancePipeline(sim.robot, "zmp")
+        while not sim.done:
+            readings = sim.step(pipeline.step(readings))
+        logs.append(sim.result().log)
+    for name in ("qpos", "joint_targets_rad", "com_est_m"):
+        np.testing.assert_array_equal(logs[0][name], logs[1][name], err_msg=name)

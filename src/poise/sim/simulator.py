@@ -153,6 +153,7 @@ class Simulator:
             if scenario.ball is not None else None
         )
         self._ticks = int(round(scenario.duration_s / scenario.control_dt_s))
+        self._built_eq_data = self.sim_robot.model.eq_data.copy()  # the stiff motors' targets move it during a run
         self.data: mujoco.MjData | None = None
 
     @cached_property
@@ -161,8 +162,9 @@ class Simulator:
         return robot_info(self._nominal, self.scenario.control_dt_s)
 
     def reset(self) -> SensorReadings:
-        """Stand the robot up, its servos holding the standing posture; the first readings."""
+        """Stand the robot up, its servos holding the standing posture; the first readings (again: a new run)."""
         sc, sim = self.scenario, self.sim_robot
+        sim.model.eq_data[:] = self._built_eq_data
         self.data = data = sim.standing_data()
         if self.ball is not None:
             self.ball.place(data)
