@@ -194,12 +194,14 @@ def test_the_stages_name_what_they_were_handed_by_mistake() -> None:
 
 @pytest.mark.parametrize("actuation", ["series-elastic", "stiff"])
 def test_a_second_reset_starts_the_same_run_again(actuation: str) -> None:
-    """reset() after a run (the stiff motors' targets moved the model meanwhile) repeats it bit for bit."""
+    """Both stages reset after a run (the stiff motors' targets moved the model, the pipeline has started)
+    repeat it bit for bit."""
     sim = poise.Simulator(poise.Scenario(duration_s=0.8, actuation=actuation, push=PAPER_PUSH))
+    pipeline = poise.BalancePipeline(sim.robot, "integrated")
     logs = []
     for _ in range(2):
         readings = sim.reset()
-        pipeline = poise.BalancePipeline(sim.robot, "zmp")
+        pipeline.reset()
         while not sim.done:
             readings = sim.step(pipeline.step(readings))
         logs.append(sim.result().log)

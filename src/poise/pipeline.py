@@ -63,6 +63,11 @@ class BalancePipeline:
         self.servo = ServoCommand(self.model) if robot.actuation == "series-elastic" else None
         self.started = False
 
+    def reset(self) -> None:
+        """Forget the run: the next good readings start the estimator and the stabilizer again."""
+        self.started = False
+        self.ik.reset()
+
     def standing_targets(self) -> JointTargets:
         """The joint targets that hold the standing posture (no report: nothing was estimated)."""
         model = self.model
