@@ -115,7 +115,7 @@ def registered_name(name: str, what: Literal["robot", "controller"], flag: str) 
 class SensorFaultConfig(StrictModel):
     """A sensor glitch: for ``duration_s`` from ``at_s`` one reading is NaN or jumps.
 
-    ``reading`` names a field of :class:`poise.robot.sensors.SensorReadings`;
+    ``reading`` names a field of :class:`poise.types.SensorReadings`;
     ``spike`` adds ``magnitude`` to every entry of it.
     """
 

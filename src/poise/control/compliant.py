@@ -20,7 +20,7 @@ states it, every control period:
 
 What poise's state offers, and how the law is fitted to it:
 
-- Per-foot CoPs: :class:`~poise.robot.estimator.RobotState` carries the
+- Per-foot CoPs: :class:`~poise.types.RobotState` carries the
   combined ZMP (the load-weighted CoP of the feet bearing more than 10 N) and
   the two loads, not each foot's CoP. With both feet above 10 N the
   combination is exact: Σ_i (CoP_i − ZMP_d)·Fz_i / ΣFz = ZMP − ZMP_d. A foot

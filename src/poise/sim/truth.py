@@ -1,7 +1,7 @@
 """Ground truth from the simulator, for logging and for checking the estimator.
 
 Nothing here may feed a controller: the controllers see only
-:class:`poise.robot.sensors.SensorReadings` through the estimator.
+:class:`poise.types.SensorReadings` through the estimator.
 """
 
 from __future__ import annotations
