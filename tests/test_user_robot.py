@@ -143,3 +143,35 @@ def test_a_spec_file_elsewhere_is_a_scenario_robot(tmp_path: Path, monkeypatch: 
     assert not outcome.result.fell
     com = outcome.result.log["com_true_m"]
     assert np.abs(com - com[0]).max() < 2e-3
+
+
+def test_a_spec_files_limits_are_what_the_estimator_and_the_last_guard_use(tmp_path: Path) -> None:
+    """``limits: {max_gyro_rad_s: 5, max_joint_speed_rad_s: 10}``: a 10 rad/s gyro reading is a fault for this
+    robot (not for COMAN's defaults), and its joint targets move at most 10 rad/s."""
+    from poise.robot.limits import Limits
+    from poise.robot.model import RobotModel
+    from poise.robot.plausibility import Plausibility
+
+    fields = coman_fields()
+    fields["limits"] = {"max_gyro_rad_s": 5.0, "max_joint_speed_rad_s": 10.0}
+    spec = load_robot_spec(write(tmp_path, fields))
+    assert spec.limits == Limits(max_gyro_rad_s=5.0, max_joint_speed_rad_s=10.0)
+    assert load_robot("coman").limits == Limits()
+    sim = poise.Simulator({"robot": str(tmp_path / "robot.yaml"), "duration_s": 0.02})
+    readings = sim.reset()
+    spinning = poise.SensorReadings(**{**readings.__dict__, "imu_gyro_rad_s": np.array([10.0, 0.0, 0.0])})
+    assert "imu_gyro_rad_s" in Plausibility(RobotModel(spec, spec.compile())).fault(spinning)
+    default = load_robot("coman")
+    assert Plausibility(RobotModel(default, default.compile())).fault(spinning) is None
+    sim.step(poise.JointTargets(readings.joint_positions_rad[None, :] + 1.0))  # 1 rad in one 5 ms period
+    guarded = sim.result().log["joint_targets_rad"][0]
+    holding = poise.BalancePipeline(sim.robot).standing_targets().positions_rad[0]  # what the servos held
+    assert np.abs(guarded - holding).max() == pytest.approx(10.0 * 0.005)  # 10 rad/s for one period
+
+
+def test_a_limit_out_of_range_is_named(tmp_path: Path) -> None:
+    fields = coman_fields()
+    fields["limits"] = {"max_gyro_rad_s": -1.0}
+    with pytest.raises(ConfigError) as error:
+        load_robot_spec(write(tmp_path, fields))
+    assert "limits.max_gyro_rad_s: Input should be greater than 0" in one_line(error)

@@ -64,7 +64,7 @@ class Estimator:
         robot: the controller's model of the robot.
         ts: sample time (s).
         params: settings.
-        limits: the physical bounds a plausible reading keeps within (default ``Limits()``).
+        limits: the physical bounds a plausible reading keeps within (default: the robot spec's).
     """
 
     def __init__(self, robot: RobotModel, ts: float, params: EstimatorParams | None = None,

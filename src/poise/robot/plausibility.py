@@ -26,11 +26,11 @@ class Plausibility:
 
     Args:
         robot: the controller's model (joint ranges, mass, feet).
-        limits: the physical bounds (default ``Limits()``).
+        limits: the physical bounds (default: the robot spec's).
     """
 
     def __init__(self, robot: RobotModel, limits: Limits | None = None) -> None:
-        self.limits = limits = limits or Limits()
+        self.limits = limits = limits or robot.spec.limits
         tolerance = limits.joint_range_tolerance_rad
         self.joint_low = robot.joint_range[:, 0] - tolerance
         self.joint_high = robot.joint_range[:, 1] + tolerance

@@ -15,6 +15,7 @@ from pathlib import Path
 import mujoco
 
 from poise.errors import SpecError
+from poise.robot.limits import Limits
 
 
 
@@ -78,6 +79,8 @@ class RobotSpec:
             (upper: torso, arms, head; lower: pelvis and legs).
         push_points: named push targets; any body name is a push target too.
         default_push_point: where a push goes by default.
+        limits: the physical bounds of its readings and joint targets (the estimator's plausibility
+            check, the last guard on the targets).
     """
 
     name: str
@@ -96,6 +99,7 @@ class RobotSpec:
     lower_mass_kg: float
     push_points: dict[str, PushPoint] = field(default_factory=dict)
     default_push_point: str = "neck"
+    limits: Limits = field(default_factory=Limits)
     builder: Callable[[], mujoco.MjSpec] | None = None
 
     def model_spec(self) -> mujoco.MjSpec:

@@ -40,7 +40,8 @@ import mujoco
 from pydantic import Field, ValidationError, field_validator, model_validator
 
 from poise.errors import ConfigError
-from poise.validation import StrictModel, load_yaml
+from poise.validation import Real, StrictModel, load_yaml
+from poise.robot.limits import Limits
 from poise.robot.outfit import Drive, Outfit, SoleBuild, outfit
 from poise.robot.robot_data import example_robot_data_dir
 from poise.robot.spec import FootSpec, PushPoint, RobotSpec, SpecError
@@ -168,6 +169,17 @@ class BuildFields(StrictModel):
         )
 
 
+class LimitsFields(StrictModel):
+    """The robot's plausibility bounds (:class:`poise.robot.limits.Limits`); each omitted one keeps its default."""
+
+    joint_range_tolerance_rad: Real = Field(default=Limits.joint_range_tolerance_rad, ge=0, le=1.0)
+    max_joint_speed_rad_s: Real = Field(default=Limits.max_joint_speed_rad_s, gt=0, le=1000.0)
+    max_gyro_rad_s: Real = Field(default=Limits.max_gyro_rad_s, gt=0, le=1000.0)
+    max_acc_m_s2: Real = Field(default=Limits.max_acc_m_s2, gt=0, le=10000.0)
+    max_foot_force_weights: Real = Field(default=Limits.max_foot_force_weights, gt=0, le=1000.0)
+    quat_norm_tolerance: Real = Field(default=Limits.quat_norm_tolerance, gt=0, le=0.5)
+
+
 class RobotFile(StrictModel):
     """A robot spec file."""
 
@@ -188,6 +200,7 @@ class RobotFile(StrictModel):
     push_points: dict[str, PushPointFields] = Field(default_factory=dict)
     default_push_point: str
     build: BuildFields | None = None
+    limits: LimitsFields = Field(default_factory=LimitsFields)
 
     @model_validator(mode="after")
     def _urdf_needs_build(self) -> RobotFile:
@@ -297,6 +310,7 @@ def load_robot_spec(path: Path | str) -> RobotSpec:
         lower_mass_kg=fields.lower_mass_kg or 0.0,
         push_points={k: PushPoint(body=p.body, site=p.site) for k, p in fields.push_points.items()},
         default_push_point=fields.default_push_point,
+        limits=Limits(**fields.limits.model_dump()),
     )
     if fields.build is not None:
         build = fields.build.outfit()

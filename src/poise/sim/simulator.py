@@ -42,7 +42,6 @@ from poise.experiments.metrics import compute_metrics, contact_onset_s
 from poise.geometry import signed_distance
 from poise.robot.actuation import StiffJoints, add_stiff_joints
 from poise.robot.info import robot_info
-from poise.robot.limits import Limits
 from poise.robot.model import RobotModel
 from poise.robot.registry import load_robot
 from poise.robot.sensors import SensorReader
@@ -311,7 +310,7 @@ class Simulator:
         stiff = sc.actuation == "stiff"
         period = sc.physics_dt_s if stiff else sc.control_dt_s
         initial = sim.stand_qpos[sim.joint_qpos] if stiff else data.ctrl
-        return TargetGuard(sim.joint_range[:, 0], sim.joint_range[:, 1], Limits().max_joint_speed_rad_s * period,
+        return TargetGuard(sim.joint_range[:, 0], sim.joint_range[:, 1], sim.spec.limits.max_joint_speed_rad_s * period,
                            initial)
 
     def _disturb(self, data: mujoco.MjData) -> FloatArray:
