@@ -8,6 +8,10 @@ ZMP p = ξ* + (1 + k)(ξ − ξ*) drives it back to the standing CoM ξ* at the
 rate k·ω; the ZMP stays inside the feet, and the CoM accelerates as the
 pendulum says, c̈ = ω²(c − p). The base class turns that acceleration into a
 pelvis reference; the pipeline does the rest (estimator, IK, servo targets).
+
+Measured (2026-12-15): at 175 N for 0.1 s at the neck it stands where the open
+loop falls; at the paper's 180 N it falls where poise's constrained ZMP loop
+(EPSAC, a 0.5 s preview of the ZMP bound) stands.
 """
 
 import numpy as np
@@ -38,12 +42,14 @@ class CapturePoint(poise.Stabilizer):
 
 
 if __name__ == "__main__":
-    # 175 N for 0.1 s at the neck (11.1 N·s, the paper's push is 180 N): more than the standing posture survives
-    # (10.5 N·s forward at the neck, docs/reproduction), less than physics allows (12.1 N·s, push-bounds.md).
-    push = {"peak_n": 175.0, "duration_s": 0.1, "body": "neck", "at_s": 1.5}
-    for controller in ("open-loop", "capture-point", "zmp"):
-        outcome = poise.run(poise.Scenario(controller=controller, duration_s=4.0, push=push))
-        m = outcome.metrics
-        status = f"fell ({outcome.result.fall_reason})" if m["fell"] else "stayed up"
-        print(f"{controller:>13}: {status}; torso pitch max {m['torso_pitch_max_deg']:.1f}°, "
-              f"CoM deviation max {m['com_dev_max_m'] * 100:.1f} cm, settling {m['com_settling_time_s']:.2f} s")
+    # 175 N for 0.1 s at the neck (11.1 N·s): more than the standing posture survives (10.5 N·s forward at the
+    # neck, docs/reproduction), less than physics allows (12.1 N·s, push-bounds.md); then the paper's 180 N.
+    for peak_n in (175.0, 180.0):
+        push = {"peak_n": peak_n, "duration_s": 0.1, "body": "neck", "at_s": 1.5}
+        print(f"{peak_n:.0f} N for 0.1 s at the neck:")
+        for controller in ("open-loop", "capture-point", "zmp"):
+            outcome = poise.run(poise.Scenario(controller=controller, duration_s=4.0, push=push))
+            m = outcome.metrics
+            status = f"fell ({outcome.result.fall_reason})" if m["fell"] else "stayed up"
+            print(f"  {controller:>13}: {status}; torso pitch max {m['torso_pitch_max_deg']:.1f}°, "
+                  f"CoM deviation max {m['com_dev_max_m'] * 100:.1f} cm, settling {m['com_settling_time_s']:.2f} s")
