@@ -178,6 +178,24 @@ def test_per_sample_bounds_override(cart_table: LinearModel) -> None:
         mpc.step(0.0, 0.0, u_min=1.0, u_max=-1.0)
 
 
+def test_set_bounds_stand_until_replaced_and_equal_per_sample_bounds(cart_table: LinearModel) -> None:
+    """Bounds set once give every later step what the same bounds passed to each step give, bit for bit."""
+    standing = Epsac(cart_table, n1=0, n2=100, nu=10, u_min=-5.0, u_max=5.0)
+    per_sample = Epsac(cart_table, n1=0, n2=100, nu=10, u_min=-5.0, u_max=5.0)
+    standing.set_bounds(u_min=-5.0, u_max=5.0, y_min=-0.1, y_max=0.1)
+    for k in range(30):
+        state = [0.01 * k, 0.3]
+        u = standing.step(0.0, 0.0, state=state)
+        assert u == per_sample.step(0.0, 0.0, state=state, y_min=-0.1, y_max=0.1)
+        assert standing.last.status is per_sample.last.status
+    standing.set_bounds()  # none: the closed-form optimum again
+    standing.step(0.0, 0.0, state=[0.0, 0.3])
+    assert standing.last.status is QpStatus.UNCONSTRAINED
+    with pytest.raises(ValueError, match="y_min must be <="):
+        standing.set_bounds(y_min=1.0, y_max=-1.0)
+    assert not np.isfinite(standing.y_min).any()  # a refused set leaves the bounds as they were
+
+
 def test_lowpass_disturbance_model_runs(double_integrator: LinearModel) -> None:
     """The paper's 5 Hz attitude filter closes the loop with no offset."""
     mpc = Epsac(double_integrator, n1=1, n2=20, nu=3, alpha=0.9, robust=True,

@@ -179,8 +179,7 @@ class AttitudeController(Stabilizer):
             a = axis.acceleration(float(theta), float(omega), target)
             # The plan moves the torso relative to the feet, as the IK realises it: realigned to the world
             # angle, a sole's tilt (a foot rocking on its edge) would be added to the hips every period.
-            position, velocity = axis.plan.step(np.array([theta - tilt[k]]), np.array([omega - tilt_rate[k]]),
-                                                np.array([a]))
+            position, velocity = axis.plan.step([theta - tilt[k]], [omega - tilt_rate[k]], [a])
             limit = axis.params.max_angle_rad
             angle[k] = min(max(float(position[0]), target - limit), target + limit)
             rate[k], acceleration[k] = float(velocity[0]), a

@@ -55,8 +55,8 @@ class ReferencePlan:
         self.ts = ts
         self.memory = math.exp(-ts / time_constant_s) if time_constant_s > 0.0 else 0.0
         self.max_lead = max_lead
-        self._position: FloatArray | None = None
-        self._velocity: FloatArray | None = None
+        self._position: list[float] | None = None  # the plan, one entry per axis
+        self._velocity: list[float] | None = None
 
     def reset(self) -> None:
         """Forget the plan: the next step starts from the measured state."""
@@ -66,25 +66,34 @@ class ReferencePlan:
              acceleration: FloatArray) -> tuple[FloatArray, FloatArray]:
         """The reference (position, velocity) one period ahead under ``acceleration``.
 
+        Plain floats per axis (the axes are one to three numbers, and numpy's
+        small-array calls cost more than the arithmetic); the same operations
+        in the same order as the formulas above, so the same roundings.
+
         Args:
             position, velocity: the measured state, one entry per axis.
             acceleration: what the stabilizer applies now, one entry per axis.
         """
-        ts = self.ts
-        acceleration = np.asarray(acceleration, dtype=float)
-        measured_position = position + velocity * ts + 0.5 * acceleration * ts * ts
-        measured_velocity = velocity + acceleration * ts
-        beta = self.memory
-        if beta == 0.0 or self._position is None:
-            new_position, new_velocity = measured_position, measured_velocity
-        else:
-            planned_position = self._position + self._velocity * ts + 0.5 * acceleration * ts * ts
-            planned_velocity = self._velocity + acceleration * ts
-            new_position = beta * planned_position + (1.0 - beta) * measured_position
-            new_velocity = beta * planned_velocity + (1.0 - beta) * measured_velocity
-            lead = new_position - measured_position
-            bounded = np.clip(lead, -self.max_lead, self.max_lead)
-            new_position = measured_position + bounded
-            new_velocity = np.where(bounded != lead, measured_velocity, new_velocity)  # at the bound: as measured
-        self._position, self._velocity = new_position.copy(), new_velocity.copy()
-        return new_position, new_velocity
+        ts, beta, lead_limit = self.ts, self.memory, self.max_lead
+        plan = None if beta == 0.0 or self._position is None else zip(self._position, self._velocity)
+        new_position, new_velocity = [], []
+        positions = np.asarray(position, dtype=float).tolist()
+        accelerations = np.broadcast_to(np.asarray(acceleration, dtype=float), (len(positions),)).tolist()
+        for x, v, a in zip(positions, np.asarray(velocity, dtype=float).tolist(), accelerations):
+            measured_position = x + v * ts + 0.5 * a * ts * ts
+            measured_velocity = v + a * ts
+            if plan is None:
+                new_position.append(measured_position)
+                new_velocity.append(measured_velocity)
+                continue
+            planned_x, planned_v = next(plan)
+            planned_position = planned_x + planned_v * ts + 0.5 * a * ts * ts
+            planned_velocity = planned_v + a * ts
+            lead = (beta * planned_position + (1.0 - beta) * measured_position) - measured_position
+            bounded = min(max(lead, -lead_limit), lead_limit)
+            new_position.append(measured_position + bounded)
+            # at the bound: as measured
+            new_velocity.append(measured_velocity if bounded != lead else
+                                beta * planned_velocity + (1.0 - beta) * measured_velocity)
+        self._position, self._velocity = new_position, new_velocity
+        return np.array(new_position), np.array(new_velocity)

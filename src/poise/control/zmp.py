@@ -106,6 +106,7 @@ class ZmpAxis:
                          alpha=params.alpha, robust=params.robust, robust_via=params.robust_via,
                          weight=params.weight, u_min=-limit, u_max=limit,
                          disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts))
+        self._zmp_bounds: tuple[float, float] | None = None  # the ZMP bounds the EPSAC loop holds
 
     def reset(self, acceleration: float = 0.0) -> None:
         """Start from rest with this last acceleration."""
@@ -113,8 +114,16 @@ class ZmpAxis:
 
     def acceleration(self, com: float, com_velocity: float, zmp: float, zmp_min: float, zmp_max: float,
                      target: float) -> float:
-        """The CoM acceleration to apply now (m/s²)."""
-        return self.mpc.step(zmp, target, state=(com, com_velocity), y_min=zmp_min, y_max=zmp_max)
+        """The CoM acceleration to apply now (m/s²).
+
+        The ZMP bounds go to the EPSAC loop only when they change (they change
+        with the support polygon, not every sample): :meth:`Epsac.set_bounds`.
+        """
+        if self._zmp_bounds != (zmp_min, zmp_max):
+            limit = self.params.max_acceleration_m_s2
+            self.mpc.set_bounds(u_min=-limit, u_max=limit, y_min=zmp_min, y_max=zmp_max)
+            self._zmp_bounds = (zmp_min, zmp_max)
+        return self.mpc.step(zmp, target, state=(com, com_velocity))
 
     def model_zmp(self, com: float) -> float:
         """The cart-table's ZMP now, c − (z_c/g)·u(t−1) (m): the output with ``zmp_feedback = "model"``."""

@@ -221,14 +221,8 @@ class Epsac:
                                          error=error)
             strength = 0.0
         self.robust_g: RobustG = robustify(self.predictor.g, strength)
-        rows = self.predictor.steps.size
-        self._rows = rows
-        self.u_min = np.broadcast_to(_bound_vector("u_min", u_min, nu, -math.inf), (nu,)).astype(float)
-        self.u_max = np.broadcast_to(_bound_vector("u_max", u_max, nu, math.inf), (nu,)).astype(float)
-        self.y_min = np.broadcast_to(_bound_vector("y_min", y_min, rows, -math.inf), (rows,)).astype(float)
-        self.y_max = np.broadcast_to(_bound_vector("y_max", y_max, rows, math.inf), (rows,)).astype(float)
-        _check_order("u_min", self.u_min, self.u_max)
-        _check_order("y_min", self.y_min, self.y_max)
+        self._rows = self.predictor.steps.size
+        self.set_bounds(u_min=u_min, u_max=u_max, y_min=y_min, y_max=y_max)
 
         g_used = self.G_used
         if self.weight == 0.0 and np.linalg.matrix_rank(g_used) < nu:
@@ -244,12 +238,33 @@ class Epsac:
         # bound by 3 mm: G_c is a design matrix, not the plant's response.)
         self._qp = HorizonQP(hessian, self.G)
         self._maps = linear_maps(plant, self.disturbance, self.predictor, self.alpha, n2, gain, g_used)
+        self.last: EpsacStep | None = None
+        self.reset()
+
+    def set_bounds(self, *, u_min: ArrayLike | None = None, u_max: ArrayLike | None = None,
+                   y_min: ArrayLike | None = None, y_max: ArrayLike | None = None) -> None:
+        """Replace the standing bounds, as the constructor's arguments of the same names (None: no bound).
+
+        For bounds that change now and then (with the contacts, the support
+        polygon): they are checked and stored once, and every :meth:`step`
+        without bounds of its own uses them, which saves the per-sample
+        bounds' checks (a third of a bounded step).
+
+        Raises:
+            ValueError: as the constructor's for the same bounds; the old bounds are then kept.
+        """
+        nu, rows = self.nu, self._rows
+        bounds = (np.broadcast_to(_bound_vector("u_min", u_min, nu, -math.inf), (nu,)).astype(float),
+                  np.broadcast_to(_bound_vector("u_max", u_max, nu, math.inf), (nu,)).astype(float),
+                  np.broadcast_to(_bound_vector("y_min", y_min, rows, -math.inf), (rows,)).astype(float),
+                  np.broadcast_to(_bound_vector("y_max", y_max, rows, math.inf), (rows,)).astype(float))
+        _check_order("u_min", bounds[0], bounds[1])
+        _check_order("y_min", bounds[2], bounds[3])
+        self.u_min, self.u_max, self.y_min, self.y_max = bounds
         self._lower = np.concatenate((self.u_min, self.y_min))
         self._upper = np.concatenate((self.u_max, self.y_max))
         self._lower_now, self._upper_now = self._lower.copy(), self._upper.copy()  # per-sample bounds
         self._bounded = bool(np.isfinite(self._lower).any() or np.isfinite(self._upper).any())
-        self.last: EpsacStep | None = None
-        self.reset()
 
     @property
     def G(self) -> FloatArray:  # noqa: N802 (the paper's name)
@@ -344,7 +359,8 @@ class Epsac:
             x = self._x
         else:
             x = as_shape("state", state, (self.plant.order,))
-            require_finite("state", x)
+            if not np.isfinite(x).all():
+                raise ValueError(f"state must be finite (no NaN or inf); got {x!r}")
         d_hat = self._d_hat
         if self._d_gain > 0.0 and state is not None:
             previous = self._x_measured

@@ -4,6 +4,7 @@ or a nested list where a number is required)."""
 
 from __future__ import annotations
 
+import math
 from typing import Sequence
 
 import numpy as np
@@ -30,7 +31,7 @@ def as_float_array(name: str, value: ArrayLike) -> NDArray[np.float64]:
 def as_shape(name: str, value: ArrayLike, shape: tuple[int, ...]) -> NDArray[np.float64]:
     """``value`` reshaped to ``shape`` (e.g. (n,) from (n,), (n, 1) or (1, n)); another size is refused, naming ``name``."""
     array = as_float_array(name, value)
-    if array.size != int(np.prod(shape)):
+    if array.size != math.prod(shape):
         raise ValueError(f"{name} must have shape {shape}; got shape {array.shape}")
     return array.reshape(shape)
 
