@@ -14,7 +14,7 @@ between the sole sites, on the sole plane, x forward); SI units.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -75,14 +75,21 @@ class SensorReadings:
     foot_forces_n: FloatArray
     foot_torques_nm: FloatArray
 
+    #: The array fields, in the order of :meth:`values`.
+    ARRAYS: ClassVar[tuple[str, ...]] = ("joint_positions_rad", "joint_velocities_rad_s", "imu_quat", "imu_gyro_rad_s",
+                                         "imu_acc_m_s2", "foot_forces_n", "foot_torques_nm")
+
+    def values(self) -> FloatArray:
+        """Every reading but the time in one vector, the fields in :data:`ARRAYS` order (a copy)."""
+        return np.concatenate((self.joint_positions_rad, self.joint_velocities_rad_s, self.imu_quat,
+                               self.imu_gyro_rad_s, self.imu_acc_m_s2, self.foot_forces_n.ravel(),
+                               self.foot_torques_nm.ravel()))
+
     def first_non_finite(self) -> str | None:
         """The name of the first field holding a NaN or an infinity, or None."""
-        names = ("joint_positions_rad", "joint_velocities_rad_s", "imu_quat", "imu_gyro_rad_s",
-                 "imu_acc_m_s2", "foot_forces_n", "foot_torques_nm")
-        values = [getattr(self, name) for name in names]
-        if np.isfinite(np.concatenate([v.ravel() for v in values])).all():  # the common case, one check
+        if np.isfinite(self.values()).all():  # the common case, one check
             return None
-        return next(name for name, v in zip(names, values) if not np.isfinite(v).all())
+        return next(name for name in self.ARRAYS if not np.isfinite(getattr(self, name)).all())
 
 
 @dataclass(frozen=True, eq=False)

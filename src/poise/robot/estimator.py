@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 
 from poise.geometry import convex_hull
 from poise.robot.limits import Limits
-from poise.robot.model import RobotModel
+from poise.robot.model import RobotModel, as_index
 from poise.robot.plausibility import Plausibility
 from poise.rotations import tilt_rates, torso_angles
 from poise.types import RobotState, SensorReadings
@@ -83,6 +83,11 @@ class Estimator:
         self._site_quat_inv = np.zeros(4)
         mujoco.mju_negQuat(self._site_quat_inv, model.site_quat[robot.imu_site])
         self._filter_a = math.exp(-2.0 * math.pi * self.params.velocity_cutoff_hz * ts)
+        self._quat = np.zeros(4)
+        self._joint_qpos, self._joint_dof = as_index(robot.joint_qpos), as_index(robot.joint_dof)
+        self._sole_sites = [f.sole_site for f in robot.feet]
+        # Views of the working data's arrays (MjData keeps its buffers: one attribute lookup, not one a use).
+        self._qpos, self._site_xpos, self._site_xmat = self._data.qpos, self._data.site_xpos, self._data.site_xmat
         self._anchors = np.zeros((2, 3))
         self._anchor_rotations: list[FloatArray] = []
         self._polygons = {}
@@ -90,14 +95,13 @@ class Estimator:
 
     def _kinematics(self, readings: SensorReadings) -> None:
         """Forward kinematics with the base at the origin, oriented by the IMU."""
-        robot, data = self.robot, self._data
+        robot, data, qpos, quat = self.robot, self._data, self._qpos, self._quat
         q0 = robot.root_qpos
-        data.qpos[q0 : q0 + 3] = 0.0
-        quat = np.zeros(4)
+        qpos[q0 : q0 + 3] = 0.0
         mujoco.mju_mulQuat(quat, readings.imu_quat, self._site_quat_inv)
         mujoco.mju_normalize4(quat)
-        data.qpos[q0 + 3 : q0 + 7] = quat
-        data.qpos[robot.joint_qpos] = readings.joint_positions_rad
+        qpos[q0 + 3 : q0 + 7] = quat
+        qpos[self._joint_qpos] = readings.joint_positions_rad
         mujoco.mj_kinematics(robot.model, data)
         mujoco.mj_comPos(robot.model, data)
 
@@ -133,25 +137,26 @@ class Estimator:
         if weights.sum() <= 0.0:  # nothing loaded (airborne): trust both anchors equally
             weights = np.ones(2)
         weights = weights / weights.sum()
-        soles0 = np.array([data.site_xpos[f.sole_site] for f in robot.feet])
+        soles0 = self._site_xpos[self._sole_sites]
         base = weights @ (self._anchors - soles0)
 
         # Velocities: v = [base linear (unknown), base angular (gyro), joints (encoders)].
         v = np.zeros(model.nv)
         d0 = robot.root_dof
         v[d0 + 3 : d0 + 6] = readings.imu_gyro_rad_s  # IMU axes = pelvis axes (site quat folded in above)
-        v[robot.joint_dof] = readings.joint_velocities_rad_s
+        v[self._joint_dof] = readings.joint_velocities_rad_s
         base_velocity = np.zeros(3)
-        tilt, tilt_rate = np.zeros(2), np.zeros(2)
-        for w, foot, at_reset in zip(weights, robot.feet, self._anchor_rotations):
+        tilt, tilt_rate = [0.0, 0.0], [0.0, 0.0]  # (pitch, roll), plain floats
+        for w, site, at_reset in zip(weights.tolist(), self._sole_sites, self._anchor_rotations):
             if w == 0.0:
                 continue
-            mujoco.mj_jacSite(model, data, self._jac_p, self._jac_r, foot.sole_site)
+            mujoco.mj_jacSite(model, data, self._jac_p, self._jac_r, site)
             base_velocity -= w * (self._jac_p @ v)  # J_lin has I on the base's linear dofs
-            turn = data.site_xmat[foot.sole_site].reshape(3, 3) @ at_reset.T  # the sole's turn since reset
-            tilt += w * np.array(torso_angles(turn))
+            turn = self._site_xmat[site].reshape(3, 3) @ at_reset.T  # the sole's turn since reset
             # the base's linear velocity (still zero in v here) does not turn a sole
-            tilt_rate += w * np.array(tilt_rates(turn[:, 2], self._jac_r @ v))
+            for k, (angle, rate) in enumerate(zip(torso_angles(turn), tilt_rates(turn[:, 2], self._jac_r @ v))):
+                tilt[k] += w * angle
+                tilt_rate[k] += w * rate
         v[d0 : d0 + 3] = base_velocity
         mujoco.mj_jacSubtreeCom(model, data, self._jac_com, robot.pelvis)
         com_velocity = self._jac_com @ v
@@ -186,8 +191,8 @@ class Estimator:
             sole_positions_m=soles0 + base,
             joint_positions_rad=readings.joint_positions_rad.copy(),
             joint_velocities_rad_s=readings.joint_velocities_rad_s.copy(),
-            support_tilt_rad=tilt,
-            support_tilt_rate_rad_s=tilt_rate,
+            support_tilt_rad=np.array(tilt),
+            support_tilt_rate_rad_s=np.array(tilt_rate),
         )
         self._last = state
         return state
@@ -205,15 +210,17 @@ class Estimator:
 
     def _zmp(self, readings: SensorReadings, loads: FloatArray, contact: FloatArray, base: FloatArray) -> FloatArray:
         """Load-weighted CoP of the loaded feet, world x-y (NaN if none is loaded)."""
-        data = self._data
-        total, weighted = 0.0, np.zeros(2)
+        total, weighted_x, weighted_y = 0.0, 0.0, 0.0
+        forces, torques, load = readings.foot_forces_n.tolist(), readings.foot_torques_nm.tolist(), loads.tolist()
         for k, foot in enumerate(self.robot.feet):
             if not contact[k]:
                 continue
-            force, torque = readings.foot_forces_n[k], readings.foot_torques_nm[k]
+            force, torque = forces[k], torques[k]
             d = foot.spec.ft_height_m
             cop_local = np.array([(-torque[1] - d * force[0]) / force[2], (torque[0] - d * force[1]) / force[2], -d])
-            cop = data.site_xpos[foot.ft_site] + base + data.site_xmat[foot.ft_site].reshape(3, 3) @ cop_local
-            weighted += loads[k] * cop[:2]
-            total += loads[k]
-        return weighted / total if total > 0.0 else np.full(2, np.nan)
+            cop = self._site_xpos[foot.ft_site] + base + self._site_xmat[foot.ft_site].reshape(3, 3) @ cop_local
+            cop_x, cop_y = cop[:2].tolist()
+            weighted_x += load[k] * cop_x
+            weighted_y += load[k] * cop_y
+            total += load[k]
+        return np.array([weighted_x / total, weighted_y / total]) if total > 0.0 else np.full(2, np.nan)

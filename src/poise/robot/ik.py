@@ -26,13 +26,14 @@ The tests check this solver's answers by MuJoCo's forward kinematics.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.robot.model import RobotModel
+from poise.robot.model import RobotModel, as_index
 from poise.rotations import rotation_error, rotation_from_pitch_roll
 from poise.types import BodyReference, IkSolution
 
@@ -82,6 +83,12 @@ class LegIK:
         self._error = np.zeros(12)
         self._damping = self.params.damping**2 * np.eye(12)
         self._max_step_rad = 0.2  # per iteration: keeps Newton from leaping off an unreachable target
+        # Per foot: its leg's qpos and dof indices (slices where consecutive) and joint limits.
+        self._legs = [(as_index(f.leg_qpos), as_index(f.leg_dof), f.leg_range[:, 0].copy(), f.leg_range[:, 1].copy())
+                      for f in robot.feet]
+        self._sole_sites = [f.sole_site for f in robot.feet]
+        # Views of the working data's arrays (MjData keeps its buffers: one attribute lookup, not one a use).
+        self._qpos, self._site_xpos, self._site_xmat = self._data.qpos, self._data.site_xpos, self._data.site_xmat
         self._foot_targets: list[tuple[FloatArray, FloatArray]] = []
         self.hold_feet_here(self._data)
         self._solution = self._posture.copy()
@@ -152,24 +159,28 @@ class LegIK:
         q[q0 + 3 : q0 + 7] = quat
         iterations = 0
         best_q, best_error = q.copy(), (np.inf, np.inf)
+        at_best = False  # whether the working data hold the best iterate's kinematics
         for iterations in range(1, params.max_iterations + 1):
-            data.qpos[:] = q
+            self._qpos[:] = q
             mujoco.mj_kinematics(model, data)
             error = self._foot_errors()
-            position_error = max(np.sqrt(error[0:3] @ error[0:3]), np.sqrt(error[6:9] @ error[6:9]))
-            orientation_error = max(np.sqrt(error[3:6] @ error[3:6]), np.sqrt(error[9:12] @ error[9:12]))
-            if position_error + orientation_error < best_error[0] + best_error[1]:
+            position_error = max(math.sqrt(error[0:3] @ error[0:3]), math.sqrt(error[6:9] @ error[6:9]))
+            orientation_error = max(math.sqrt(error[3:6] @ error[3:6]), math.sqrt(error[9:12] @ error[9:12]))
+            at_best = position_error + orientation_error < best_error[0] + best_error[1]
+            if at_best:
                 best_q[:], best_error = q, (position_error, orientation_error)
             if position_error <= params.tolerance_m and orientation_error <= params.tolerance_rad:
                 break
             mujoco.mj_comPos(model, data)
             step = np.linalg.solve(self._leg_jacobian_normal(), self._jacobian.T @ error)
             step *= min(1.0, self._max_step_rad / max(np.abs(step).max(), 1e-300))
-            for k, foot in enumerate(robot.feet):
-                idx = foot.leg_qpos
-                q[idx] = np.clip(q[idx] + step[6 * k : 6 * k + 6], foot.leg_range[:, 0], foot.leg_range[:, 1])
+            for k, (qpos, _, low, high) in enumerate(self._legs):
+                q[qpos] = np.minimum(np.maximum(q[qpos] + step[6 * k : 6 * k + 6], low), high)
         q[:] = best_q
-        self._kinematics_at_solution()
+        if at_best:  # the kinematics are the best iterate's already: only the motion's Jacobians need mj_comPos
+            mujoco.mj_comPos(model, data)
+        else:
+            self._kinematics_at_solution()
         return (float(best_error[0]), float(best_error[1])), iterations
 
     def _motion(self, reference: BodyReference) -> tuple[FloatArray, FloatArray]:
@@ -184,44 +195,38 @@ class LegIK:
         robot, model, data = self.robot, self.robot.model, self._data
         rotation = data.xmat[robot.pelvis].reshape(3, 3)
         d0 = robot.root_dof
-        results = []
-        for linear, pitch, roll in (
-            (reference.pelvis_velocity_m_s, reference.torso_pitch_rate_rad_s, reference.torso_roll_rate_rad_s),
-            (reference.pelvis_acceleration_m_s2, reference.torso_pitch_acceleration_rad_s2,
-             reference.torso_roll_acceleration_rad_s2),
-        ):
-            v = np.zeros(model.nv)
-            v[d0 : d0 + 3] = linear
-            v[d0 + 3 : d0 + 6] = rotation.T @ np.array([roll, pitch, 0.0])  # the free joint's ω is local
-            results.append(v)
+        twists = np.zeros((6, 2))  # the pelvis twists (linear; the free joint's ω, which is local): velocity, acceleration
+        twists[:3, 0] = reference.pelvis_velocity_m_s
+        twists[3:, 0] = rotation.T @ np.array([reference.torso_roll_rate_rad_s, reference.torso_pitch_rate_rad_s, 0.0])
+        twists[:3, 1] = reference.pelvis_acceleration_m_s2
+        twists[3:, 1] = rotation.T @ np.array([reference.torso_roll_acceleration_rad_s2,
+                                               reference.torso_pitch_acceleration_rad_s2, 0.0])
         normal = self._leg_jacobian_normal()  # the legs' block-diagonal Jacobian at the solution
-        base = slice(d0, d0 + 6)
-        twists = np.column_stack([v[base] for v in results])  # (6, 2): velocity, acceleration
         rhs = np.vstack([-self._foot_base_jacobians[k] @ twists for k in range(len(robot.feet))])  # (12, 2)
         legs = np.linalg.solve(normal, self._jacobian.T @ rhs)
-        for column, v in enumerate(results):
-            for k, foot in enumerate(robot.feet):
-                v[foot.leg_dof] = legs[6 * k : 6 * k + 6, column]
+        results = np.zeros((2, model.nv))  # qvel, qacc
+        results[:, d0 : d0 + 6] = twists.T
+        for k, (_, dof, _, _) in enumerate(self._legs):
+            results[:, dof] = legs[6 * k : 6 * k + 6].T
         return results[0], results[1]
 
     def _foot_errors(self) -> FloatArray:
         """[e_p, e_r] of the left then the right foot, (12,)."""
-        data = self._data
-        error = self._error
-        for k, (foot, (p_target, r_target)) in enumerate(zip(self.robot.feet, self._foot_targets)):
-            error[6 * k : 6 * k + 3] = p_target - data.site_xpos[foot.sole_site]
-            error[6 * k + 3 : 6 * k + 6] = rotation_error(r_target, data.site_xmat[foot.sole_site].reshape(3, 3))
+        error, positions, rotations = self._error, self._site_xpos, self._site_xmat
+        for k, (site, (p_target, r_target)) in enumerate(zip(self._sole_sites, self._foot_targets)):
+            error[6 * k : 6 * k + 3] = p_target - positions[site]
+            error[6 * k + 3 : 6 * k + 6] = rotation_error(r_target, rotations[site].reshape(3, 3))
         return error
 
     def _leg_jacobian_normal(self) -> FloatArray:
         """JᵀJ + λ²I of the block-diagonal 12 × 12 leg Jacobian (kept in self._jacobian)."""
         model, data, jac = self.robot.model, self._data, self._jacobian
         base = slice(self.robot.root_dof, self.robot.root_dof + 6)
-        for k, foot in enumerate(self.robot.feet):
-            mujoco.mj_jacSite(model, data, self._jac_p, self._jac_r, foot.sole_site)
-            rows, cols = slice(6 * k, 6 * k + 3), slice(6 * k, 6 * k + 6)
-            jac[rows, cols] = self._jac_p[:, foot.leg_dof]
-            jac[6 * k + 3 : 6 * k + 6, cols] = self._jac_r[:, foot.leg_dof]
+        for k, (site, (_, dof, _, _)) in enumerate(zip(self._sole_sites, self._legs)):
+            mujoco.mj_jacSite(model, data, self._jac_p, self._jac_r, site)
+            cols = slice(6 * k, 6 * k + 6)
+            jac[6 * k : 6 * k + 3, cols] = self._jac_p[:, dof]
+            jac[6 * k + 3 : 6 * k + 6, cols] = self._jac_r[:, dof]
             self._foot_base_jacobians[k][:3] = self._jac_p[:, base]
             self._foot_base_jacobians[k][3:] = self._jac_r[:, base]
         return jac.T @ jac + self._damping

@@ -15,6 +15,14 @@ IntArray = NDArray[np.int64]
 FloatArray = NDArray[np.float64]
 
 
+def as_index(addresses: IntArray) -> slice | IntArray:
+    """``addresses`` as an index: a slice when they are consecutive and increasing (indexing with it is
+    a view, no copy; the same elements as the array), else the array itself."""
+    if len(addresses) and np.array_equal(addresses, np.arange(addresses[0], addresses[0] + len(addresses))):
+        return slice(int(addresses[0]), int(addresses[0]) + len(addresses))
+    return addresses
+
+
 def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
     return int(mujoco.mj_name2id(model, kind, name))
 

@@ -39,6 +39,15 @@ class Plausibility:
         lever = max(float(np.linalg.norm(foot.sole_corners[:, :2], axis=1).max()) + foot.spec.ft_height_m
                     for foot in robot.feet)
         self.max_torque_nm = self.max_force_n * lever
+        # Every range and bound as one interval per entry of the readings in SensorReadings.values order
+        # (|x| ≤ b as −b ≤ x ≤ b): one comparison finds whether anything is out (the common case: nothing).
+        joints = len(self.joint_low)
+        bounds = np.concatenate((np.full(joints, limits.max_joint_speed_rad_s),
+                                 np.full(4, 1.0 + limits.quat_norm_tolerance), np.full(3, limits.max_gyro_rad_s),
+                                 np.full(3, limits.max_acc_m_s2), np.full(6, self.max_force_n),
+                                 np.full(6, self.max_torque_nm)))
+        self._low = np.concatenate((self.joint_low, -bounds))
+        self._high = np.concatenate((self.joint_high, bounds))
 
     def fault(self, readings: SensorReadings, last_positions_rad: FloatArray | None = None,
               elapsed_s: float = 0.0) -> str | None:
@@ -48,17 +57,30 @@ class Plausibility:
         ``elapsed_s`` seconds ago: no joint may have moved further than
         ``max_joint_speed_rad_s`` allows in that time.
         """
+        lim = self.limits
+        q = readings.joint_positions_rad
+        jumped = False
+        if last_positions_rad is not None:
+            jump = float(np.abs(q - last_positions_rad).max())
+            jumped = jump > lim.max_joint_speed_rad_s * elapsed_s
+        values = readings.values()
+        if (jumped or values.shape != self._low.shape or not np.isfinite(values).all()
+                or ((values < self._low) | (values > self._high)).any()):
+            return self._first_fault(readings, jump if jumped else 0.0, elapsed_s)
+        return self._quat_fault(readings.imu_quat)
+
+    def _first_fault(self, readings: SensorReadings, jump: float, elapsed_s: float) -> str | None:
+        """What :meth:`fault` reports, the checks one by one in order (``jump``: the encoders' jump, rad,
+        if it is too large, else 0)."""
+        lim = self.limits
         fault = readings.first_non_finite()
         if fault is not None:
             return fault
-        lim = self.limits
         q = readings.joint_positions_rad
         if ((q < self.joint_low) | (q > self.joint_high)).any():
             return "joint_positions_rad outside the joint range"
-        if last_positions_rad is not None:
-            jump = float(np.abs(q - last_positions_rad).max())
-            if jump > lim.max_joint_speed_rad_s * elapsed_s:
-                return f"joint_positions_rad jumped {jump:.3g} rad in {elapsed_s:.3g} s"
+        if jump > 0.0:
+            return f"joint_positions_rad jumped {jump:.3g} rad in {elapsed_s:.3g} s"
         bounds = (("joint_velocities_rad_s", lim.max_joint_speed_rad_s), ("imu_gyro_rad_s", lim.max_gyro_rad_s),
                   ("imu_acc_m_s2", lim.max_acc_m_s2), ("foot_forces_n", self.max_force_n),
                   ("foot_torques_nm", self.max_torque_nm))
@@ -66,8 +88,11 @@ class Plausibility:
             largest = float(np.abs(getattr(readings, name)).max())
             if largest > bound:
                 return f"{name} reads {largest:.3g}, beyond {bound:.3g}"
-        quat = readings.imu_quat
-        if np.abs(quat).max() > 1.0 + lim.quat_norm_tolerance or \
-                abs(float(np.linalg.norm(quat)) - 1.0) > lim.quat_norm_tolerance:
+        return self._quat_fault(readings.imu_quat)
+
+    def _quat_fault(self, quat: FloatArray) -> str | None:
+        """Whether the IMU quaternion is not of unit norm (within the tolerance)."""
+        tolerance = self.limits.quat_norm_tolerance
+        if np.abs(quat).max() > 1.0 + tolerance or abs(float(np.linalg.norm(quat)) - 1.0) > tolerance:
             return "imu_quat is not a unit quaternion"
         return None

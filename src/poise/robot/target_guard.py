@@ -33,9 +33,11 @@ class TargetGuard:
     def __call__(self, targets_rad: FloatArray) -> FloatArray:
         """The guarded targets (rad), a new array."""
         targets = np.asarray(targets_rad, dtype=float)
-        guarded = np.where(np.isfinite(targets), targets, self.last)
-        guarded = np.clip(guarded, self.low, self.high)
-        guarded = np.clip(guarded, self.last - self.max_step_rad, self.last + self.max_step_rad)
+        finite = np.isfinite(targets)
+        guarded = targets if finite.all() else np.where(finite, targets, self.last)
+        # np.clip's bounds as np.maximum then np.minimum: the same values, a fraction of its call overhead
+        guarded = np.minimum(np.maximum(guarded, self.low), self.high)
+        guarded = np.minimum(np.maximum(guarded, self.last - self.max_step_rad), self.last + self.max_step_rad)
         if not np.array_equal(guarded, targets):
             self.interventions += 1
         self.last = guarded

@@ -80,6 +80,13 @@ class WrenchDistributor:
         weight = np.tile(np.r_[np.ones(3), np.full(3, 1.0 / self.limits.torque_length_m**2)], 2)
         self._hessian = np.diag(weight)
         self._rows = 2 * rows
+        # The QP's arrays, built once: each solve writes the six base rows (the equalities) only.
+        self._a = np.vstack((np.zeros((6, 12)), self._inequalities))
+        self._upper = np.zeros(6 + self._rows)
+        self._lower = np.concatenate((np.zeros(6), np.full(self._rows, -1e30)))
+        self._sense = np.zeros(6 + self._rows, dtype=np.int32)
+        self._sense[:6] = _EQUALITY
+        self._f = np.zeros(12)
         self.infeasible = False
 
     def solve(self, base_jacobian_t: FloatArray, base_forces: FloatArray) -> FloatArray:
@@ -89,12 +96,11 @@ class WrenchDistributor:
             base_jacobian_t: (6, 12) the base columns of the soles' Jacobians, transposed.
             base_forces: (6,) the generalised forces the contacts must supply on the base.
         """
-        a = np.vstack((base_jacobian_t, self._inequalities))
-        upper = np.concatenate((base_forces, np.zeros(self._rows)))
-        lower = np.concatenate((base_forces, np.full(self._rows, -1e30)))
-        sense = np.zeros(6 + self._rows, dtype=np.int32)
-        sense[:6] = _EQUALITY
-        f = np.zeros(12)
+        a, upper, lower, sense, f = self._a, self._upper, self._lower, self._sense, self._f
+        a[:6] = base_jacobian_t
+        upper[:6] = base_forces
+        lower[:6] = base_forces
+        sense[6:] = 0
         w, _, flag, _ = daqp.solve(self._hessian, f, a, upper, lower, sense)
         self.infeasible = flag != 1
         if self.infeasible:

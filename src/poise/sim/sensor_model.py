@@ -45,7 +45,9 @@ class SensorModel:
         """The readings as the controller receives them now."""
         self._queue.append(self._noisy(readings))
         delivered = self._queue[0] if len(self._queue) <= self._delay else self._queue.popleft()
-        return self._faulty(replace(delivered, time_s=readings.time_s))
+        if delivered.time_s != readings.time_s:  # a delayed sample arrives now
+            delivered = replace(delivered, time_s=readings.time_s)
+        return self._faulty(delivered)
 
     def _noisy(self, readings: SensorReadings) -> SensorReadings:
         n = self.noise

@@ -28,7 +28,7 @@ nothing the simulator knows reaches a controller except the readings.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cached_property
 
 import mujoco
@@ -210,7 +210,7 @@ class Simulator:
             stiff.limit(data)
         contacts = self._probe.floor_contacts(data)
         zmp_true, force_z = self._probe.contact_pressure(data, contacts)  # forces of the same instant
-        truth = replace(self._truth_now, zmp_m=zmp_true, contact_force_z_n=force_z)
+        truth = self._truth_now.with_contact(zmp_true, force_z)
         self._record(now, truth, targets, data.ctrl.copy() if stiff is None else commands[-1],
                      self._guard.interventions > guarded_before, force)
         self._tick += 1

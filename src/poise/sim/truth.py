@@ -39,6 +39,12 @@ class TrueState:
     pelvis_height_m: float
     contact_force_z_n: float
 
+    def with_contact(self, zmp_m: FloatArray, contact_force_z_n: float) -> "TrueState":
+        """This state with the contact part of another instant's constraint forces (``dataclasses.replace``
+        of the two fields, built directly: it runs every control period)."""
+        return TrueState(self.com_m, self.com_velocity_m_s, zmp_m, self.torso_pitch_rad, self.torso_roll_rad,
+                         self.pelvis_height_m, contact_force_z_n)
+
 
 class TruthProbe:
     """Reads :class:`TrueState` from a simulation of a RobotModel."""
@@ -48,7 +54,7 @@ class TruthProbe:
         model = robot.model
         self.floor = int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, floor_geom))
         robot_bodies = set(robot.robot_bodies().tolist())
-        self._robot_geom = np.array([int(model.geom_bodyid[g]) in robot_bodies for g in range(model.ngeom)])
+        self._robot_geom = [int(model.geom_bodyid[g]) in robot_bodies for g in range(model.ngeom)]
         self._jac = np.zeros((3, model.nv))
         self._force = np.zeros(6)
 
@@ -56,10 +62,12 @@ class TruthProbe:
         """(contact index, robot geom) of every contact between the floor and the robot."""
         if data.ncon == 0:
             return []
-        geoms = data.contact.geom[: data.ncon]
-        other = np.where(geoms[:, 0] == self.floor, geoms[:, 1], np.where(geoms[:, 1] == self.floor, geoms[:, 0], -1))
-        hits = np.flatnonzero((other >= 0) & self._robot_geom[np.maximum(other, 0)])
-        return [(int(i), int(other[i])) for i in hits]
+        floor, robot_geom, hits = self.floor, self._robot_geom, []
+        for i, (a, b) in enumerate(data.contact.geom[: data.ncon].tolist()):  # plain ints: a handful of contacts
+            other = b if a == floor else a if b == floor else -1
+            if other >= 0 and robot_geom[other]:
+                hits.append((i, other))
+        return hits
 
     def contact_pressure(self, data: mujoco.MjData,
                          contacts: list[tuple[int, int]] | None = None) -> tuple[FloatArray, float]:
@@ -73,17 +81,19 @@ class TruthProbe:
         contacts = self.floor_contacts(data) if contacts is None else contacts
         if not contacts:
             return np.full(2, np.nan), 0.0
-        frames, positions = data.contact.frame, data.contact.pos  # read once: each access copies
+        # Read once, as plain floats: each access of data.contact copies, and the sums are a few numbers.
+        frames, positions = data.contact.frame.tolist(), data.contact.pos.tolist()
         force = self._force
         total_fz = moment_x = moment_y = 0.0
         for i, _ in contacts:
             mujoco.mj_contactForce(model, data, i, force)
+            f0, f1, f2 = force[:3].tolist()
             # World z of the contact force: rows of the frame are normal, tangent 1, tangent 2.
             frame = frames[i]
-            fz = abs(frame[2] * force[0] + frame[5] * force[1] + frame[8] * force[2])  # the floor pushes up
+            fz = abs(frame[2] * f0 + frame[5] * f1 + frame[8] * f2)  # the floor pushes up
             total_fz += fz
-            moment_x += fz * positions[i, 0]
-            moment_y += fz * positions[i, 1]
+            moment_x += fz * positions[i][0]
+            moment_y += fz * positions[i][1]
         if total_fz <= 0.0:
             return np.full(2, np.nan), 0.0
         return np.array([moment_x / total_fz, moment_y / total_fz]), total_fz
