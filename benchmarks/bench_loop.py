@@ -86,6 +86,7 @@ AIM_COMPUTE_OVER_PHYSICS = 0.5  # estimator + IK + controller ≤ half of the ph
 AIM_EPSAC_US = 100.0  # the integrated controller's four EPSAC loops per tick
 AIM_TICK_FRACTION = 0.5  # the whole tick well under half the period
 AIM_RSS_MB = 300.0
+AIM_LOOP_OVER_PHYSICS = 0.5  # issue 13: the closed loop at ≥ half the speed of MuJoCo alone (same model, same run)
 
 MINK_TOL_M, MINK_TOL_RAD, MINK_MAX_ITER = 1e-6, 1e-5, 20
 
@@ -186,26 +187,32 @@ class Machine:
 # --------------------------------------------------------------------------- 1. physics only
 
 
+def physics_block(model: mujoco.MjModel, data: mujoco.MjData, steps: int = 2000) -> float:
+    """Steps per second of one timed block of ``mj_step`` from the keyframe (after 300 untimed settling steps)."""
+    step = mujoco.mj_step
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    for _ in range(300):
+        step(model, data)
+    gc.collect()
+    gc.disable()
+    t0 = clock()
+    for _ in range(steps):
+        step(model, data)
+    elapsed = clock() - t0
+    gc.enable()
+    return steps / (elapsed / 1e9)
+
+
 def physics_only(quick: bool) -> dict:
     model = mujoco.MjModel.from_xml_path(str(MODEL_XML))
     data = mujoco.MjData(model)
     blocks, steps = (5, 2000) if quick else (20, 2000)
     rates, contacts = [], []
-    step = mujoco.mj_step
     for block in range(blocks + 1):  # block 0 is the warm-up
-        mujoco.mj_resetDataKeyframe(model, data, 0)
-        for _ in range(300):
-            step(model, data)
-        gc.collect()
-        gc.disable()
-        t0 = clock()
-        for _ in range(steps):
-            step(model, data)
-        elapsed = clock() - t0
-        gc.enable()
+        rate = physics_block(model, data, steps)
         contacts.append(data.ncon)
         if block:
-            rates.append(steps / (elapsed / 1e9))
+            rates.append(rate)
     rates = np.array(rates)
     return {
         "nq": model.nq, "nv": model.nv, "nu": model.nu, "ngeom": model.ngeom,
@@ -307,6 +314,7 @@ class LoopStats:
     epsac_calls_per_tick: float = 0.0
     reference_log: dict | None = None
     other_cpu: list[float] = field(default_factory=list)  # load of the other CPU during each pair of runs
+    physics_rtf: list[float] = field(default_factory=list)  # physics alone, a block just before each plain run
     own_cpu_foreign: list[float] = field(default_factory=list)  # other jobs (and steal) on this process's CPU
 
     def cat(self, key: str) -> np.ndarray:
@@ -317,11 +325,14 @@ def closed_loop(rounds: int, machine: Machine) -> tuple[dict[str, LoopStats], tu
     stats = {name: LoopStats(name) for name in CONTROLLERS}
     # Warm-up: imports, first compilation of the model, numpy code paths.
     poise.run(scenario("open-loop"))
+    model = mujoco.MjModel.from_xml_path(str(MODEL_XML))
+    data = mujoco.MjData(model)
     loads = []
     for r in range(rounds):
         for name in CONTROLLERS:
             machine.begin()
             st = stats[name]
+            st.physics_rtf.append(physics_block(model, data) * model.opt.timestep)  # side by side with the run
             gc.collect()
             outcome = poise.run(scenario(name))
             res = outcome.result
@@ -593,6 +604,11 @@ def profile_integrated(top: int = 8) -> dict:
 # --------------------------------------------------------------------------- report
 
 
+def loop_over_physics(st: LoopStats) -> float:
+    """The closed loop's speed over MuJoCo's alone on the same model, median of the runs' ratios."""
+    return float(np.median(np.array(st.rtf) / np.array(st.physics_rtf)))
+
+
 def med_p99(x: np.ndarray) -> str:
     return f"{np.median(x):,.1f} ({np.percentile(x, 99):,.1f})"
 
@@ -651,15 +667,17 @@ def main(argv: list[str] | None = None) -> int:
           f"pelvis; {rounds} round(s). Real-time factor of the plain runs: median (min – max); "
           "per-tick times from the logs of the plain runs pooled, median (p99) µs; "
           "EPSAC = time inside `Epsac.step` per tick (instrumented runs).\n")
-    print("| controller | fell | real-time factor | estimator_us | controller_us | ik_us (IK + servo) | tick (sum) | EPSAC steps per tick | other CPU / other jobs on this CPU |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+    print("*closed loop / physics only*: each plain run's real-time factor over that of a block of 2,000 `mj_step` "
+          "of the same model (alone, standing) timed just before it, median over the rounds.\n")
+    print("| controller | fell | real-time factor | closed loop / physics only | estimator_us | controller_us | ik_us (IK + servo) | tick (sum) | EPSAC steps per tick | other CPU / other jobs on this CPU |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for name, st in loop.items():
         tick = st.cat("estimator_us") + st.cat("controller_us") + st.cat("ik_us")
         fell = ", ".join(f"{t:.2f} s" for t in st.fell if t is not None) or "no"
         epsac = st.cat("epsac_us")
         epsac_cell = f"{med_p99(epsac)} ({st.epsac_calls_per_tick:.0f} calls)" if st.epsac_calls_per_tick else "—"
         rtf = np.array(st.rtf)
-        print(f"| {name} | {fell} | {np.median(rtf):.2f} ({rtf.min():.2f} – {rtf.max():.2f}) | "
+        print(f"| {name} | {fell} | {np.median(rtf):.2f} ({rtf.min():.2f} – {rtf.max():.2f}) | {loop_over_physics(st):.3f} | "
               f"{med_p99(st.cat('estimator_us'))} | {med_p99(st.cat('controller_us'))} | {med_p99(st.cat('ik_us'))} | "
               f"{med_p99(tick)} | {epsac_cell} | {np.mean(st.other_cpu):.0%} / {np.mean(st.own_cpu_foreign):.0%} |")
 
@@ -765,6 +783,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"| closed loop ≥ {AIM_REAL_TIME:g}× real time on one core | {worst_rtf:.1f}× – {best_rtf:.1f}× over the controllers "
           f"(integrated {rtf_all['integrated']:.1f}×); physics alone allows {phys['rate_median'] * phys['timestep']:.1f}× | "
           f"{yes(worst_rtf >= AIM_REAL_TIME)} |")
+    ratio = loop_over_physics(integ)
+    print(f"| closed loop ≥ {AIM_LOOP_OVER_PHYSICS:g}× the speed of the physics alone (issue 13) | integrated "
+          f"{ratio:.3f}× (over the controllers {min(map(loop_over_physics, loop.values())):.3f} – "
+          f"{max(map(loop_over_physics, loop.values())):.3f}) | {yes(ratio >= AIM_LOOP_OVER_PHYSICS)} |")
     print(f"| estimator + IK + controller ≤ ½ physics | compute / physics {min(compute_ratio.values()):.2f} – "
           f"{max(compute_ratio.values()):.2f} (integrated {compute_ratio['integrated']:.2f}) | "
           f"{yes(max(compute_ratio.values()) <= AIM_COMPUTE_OVER_PHYSICS)} |")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -10,11 +11,16 @@ from numpy.typing import NDArray
 FloatArray = NDArray[np.float64]
 
 
-def cross3(a: FloatArray, b: FloatArray) -> FloatArray:
-    """a × b of two 3-vectors (numpy's general ``cross`` costs ~50 µs a call; this ~2 µs)."""
+def cross(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float]:
+    """a × b of two 3-vectors, as plain floats (for sums of a few of them; numpy's calls cost more)."""
     ax, ay, az = float(a[0]), float(a[1]), float(a[2])
     bx, by, bz = float(b[0]), float(b[1]), float(b[2])
-    return np.array([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx])
+    return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+
+
+def cross3(a: FloatArray, b: FloatArray) -> FloatArray:
+    """a × b of two 3-vectors (numpy's general ``cross`` costs ~50 µs a call; this ~2 µs)."""
+    return np.array(cross(a, b))
 
 
 def convex_hull(points: FloatArray) -> FloatArray:

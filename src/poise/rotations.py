@@ -52,5 +52,5 @@ def rotation_error(target: FloatArray, current: FloatArray) -> FloatArray:
 
     Exact at zero and first-order accurate near it, which is what Newton needs.
     """
-    m = target @ current.T
-    return 0.5 * np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
+    m = (target @ current.T).tolist()  # plain floats: three differences
+    return np.array([0.5 * (m[2][1] - m[1][2]), 0.5 * (m[0][2] - m[2][0]), 0.5 * (m[1][0] - m[0][1])])

@@ -34,7 +34,7 @@ from poise.control.base import Stabilizer
 from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.zmp import ZmpController, ZmpParams
 from poise.epsac import RobustVia
-from poise.geometry import cross3
+from poise.geometry import cross
 from poise.models import hip_compensation
 from poise.rotations import rotation_from_pitch_roll
 
@@ -65,6 +65,8 @@ class IntegratedNoCompensation(Stabilizer):
         for part in (self.zmp, self.attitude):
             part.info = info
             part._start(state, info)
+        standing = rotation_from_pitch_roll(info.standing_torso_pitch_rad, info.standing_torso_roll_rad)
+        self._standing_t = standing.T  # the standing torso orientation's inverse, for the turns from standing
 
     def _step(self, state: RobotState) -> BodyReference:
         step, velocity, acceleration = self.zmp.com_motion(state)
@@ -90,24 +92,25 @@ class IntegratedNoCompensation(Stabilizer):
     def _compensation(self, state: RobotState, angle: FloatArray, rate: FloatArray,
                       angular_acceleration: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         """The hip's move from the measured to the reference torso orientation (eq. 16), and its rates."""
-        info = self.info
-        standing = rotation_from_pitch_roll(info.standing_torso_pitch_rad, info.standing_torso_roll_rad)
+        info, standing_t = self.info, self._standing_t
         r_com = info.upper_body_com_from_hip_m
         ratio = info.upper_body_mass_kg / (info.upper_body_mass_kg + info.leg_mass_kg)
 
         def turn(pitch: float, roll: float) -> FloatArray:
-            return rotation_from_pitch_roll(pitch, roll) @ standing.T  # the turn from standing
+            return rotation_from_pitch_roll(pitch, roll) @ standing_t  # the turn from standing
 
         reference = turn(angle[0], angle[1])
         shift = (hip_compensation(reference, r_com, info.upper_body_mass_kg, info.leg_mass_kg)
                  - hip_compensation(turn(state.torso_pitch_rad, state.torso_roll_rad), r_com,
                                     info.upper_body_mass_kg, info.leg_mass_kg))
-        rotated = reference @ r_com
-        omega = np.array([rate[1], rate[0], 0.0])
-        alpha = np.array([angular_acceleration[1], angular_acceleration[0], 0.0])
-        velocity = -ratio * cross3(omega, rotated)
-        acceleration = -ratio * (cross3(alpha, rotated) + cross3(omega, cross3(omega, rotated)))
-        return shift, velocity, acceleration
+        # ω × (R r_com) and its derivative in plain floats (3-vectors: numpy's calls cost more than the sums)
+        rotated = (reference @ r_com).tolist()
+        omega = (float(rate[1]), float(rate[0]), 0.0)
+        alpha = (float(angular_acceleration[1]), float(angular_acceleration[0]), 0.0)
+        spin = cross(omega, rotated)
+        velocity = [-ratio * c for c in spin]
+        acceleration = [-ratio * (a + b) for a, b in zip(cross(alpha, rotated), cross(omega, spin))]
+        return shift, np.array(velocity), np.array(acceleration)
 
 
 class Integrated(IntegratedNoCompensation):

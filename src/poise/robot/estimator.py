@@ -86,6 +86,7 @@ class Estimator:
         self._quat = np.zeros(4)
         self._joint_qpos, self._joint_dof = as_index(robot.joint_qpos), as_index(robot.joint_dof)
         self._sole_sites = [f.sole_site for f in robot.feet]
+        self._sole_index = np.array(self._sole_sites)  # an index array: numpy converts a list on every use
         # Views of the working data's arrays (MjData keeps its buffers: one attribute lookup, not one a use).
         self._qpos, self._site_xpos, self._site_xmat = self._data.qpos, self._data.site_xpos, self._data.site_xmat
         self._anchors = np.zeros((2, 3))
@@ -137,7 +138,7 @@ class Estimator:
         if weights.sum() <= 0.0:  # nothing loaded (airborne): trust both anchors equally
             weights = np.ones(2)
         weights = weights / weights.sum()
-        soles0 = self._site_xpos[self._sole_sites]
+        soles0 = self._site_xpos[self._sole_index]
         base = weights @ (self._anchors - soles0)
 
         # Velocities: v = [base linear (unknown), base angular (gyro), joints (encoders)].
@@ -199,7 +200,7 @@ class Estimator:
 
     def _polygon(self, contact: NDArray[np.bool_]) -> FloatArray:
         """Convex hull of the loaded feet's soles, flat at their anchors (cached per contact pattern)."""
-        key = tuple(bool(c) for c in contact)
+        key = tuple(contact.tolist())
         polygon = self._polygons.get(key)
         if polygon is None:
             corners = [anchor[:2] + foot.sole_corners[:, :2] @ self._anchor_rotations[k][:2, :2].T

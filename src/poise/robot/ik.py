@@ -81,12 +81,15 @@ class LegIK:
         self._jacobian = np.zeros((12, 12))
         self._foot_base_jacobians = [np.zeros((6, 6)) for _ in robot.feet]  # each sole's base columns
         self._error = np.zeros(12)
+        self._rhs = np.zeros((12, 2))
         self._damping = self.params.damping**2 * np.eye(12)
         self._max_step_rad = 0.2  # per iteration: keeps Newton from leaping off an unreachable target
         # Per foot: its leg's qpos and dof indices (slices where consecutive) and joint limits.
         self._legs = [(as_index(f.leg_qpos), as_index(f.leg_dof), f.leg_range[:, 0].copy(), f.leg_range[:, 1].copy())
                       for f in robot.feet]
         self._sole_sites = [f.sole_site for f in robot.feet]
+        self._joint_qpos = as_index(robot.joint_qpos)
+        self._quat = np.zeros(4)
         # Views of the working data's arrays (MjData keeps its buffers: one attribute lookup, not one a use).
         self._qpos, self._site_xpos, self._site_xmat = self._data.qpos, self._data.site_xpos, self._data.site_xmat
         self._foot_targets: list[tuple[FloatArray, FloatArray]] = []
@@ -130,7 +133,7 @@ class LegIK:
             qpos=q.copy(),
             qvel=qvel,
             qacc=qacc,
-            joint_positions_rad=q[self.robot.joint_qpos].copy(),
+            joint_positions_rad=q[self._joint_qpos].copy(),
             position_error_m=float(errors[0]),
             orientation_error_rad=float(errors[1]),
             iterations=iterations,
@@ -154,9 +157,8 @@ class LegIK:
         q = self._solution
         q0 = robot.root_qpos
         q[q0 : q0 + 3] = reference.pelvis_position_m
-        quat = np.zeros(4)
-        mujoco.mju_mat2Quat(quat, self.pelvis_rotation(reference).ravel())
-        q[q0 + 3 : q0 + 7] = quat
+        mujoco.mju_mat2Quat(self._quat, self.pelvis_rotation(reference).ravel())
+        q[q0 + 3 : q0 + 7] = self._quat
         iterations = 0
         best_q, best_error = q.copy(), (np.inf, np.inf)
         at_best = False  # whether the working data hold the best iterate's kinematics
@@ -202,7 +204,9 @@ class LegIK:
         twists[3:, 1] = rotation.T @ np.array([reference.torso_roll_acceleration_rad_s2,
                                                reference.torso_pitch_acceleration_rad_s2, 0.0])
         normal = self._leg_jacobian_normal()  # the legs' block-diagonal Jacobian at the solution
-        rhs = np.vstack([-self._foot_base_jacobians[k] @ twists for k in range(len(robot.feet))])  # (12, 2)
+        rhs = self._rhs  # (12, 2): each foot's −J_base·twists
+        for k, base_jacobian in enumerate(self._foot_base_jacobians):
+            rhs[6 * k : 6 * k + 6] = -base_jacobian @ twists
         legs = np.linalg.solve(normal, self._jacobian.T @ rhs)
         results = np.zeros((2, model.nv))  # qvel, qacc
         results[:, d0 : d0 + 6] = twists.T

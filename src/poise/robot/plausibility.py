@@ -10,6 +10,8 @@ quaternion is not of unit norm. Bounds: :class:`poise.robot.limits.Limits`.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -19,6 +21,9 @@ from poise.robot.model import RobotModel
 from poise.types import SensorReadings
 
 FloatArray = NDArray[np.float64]
+
+
+_NOT_UNIT = "imu_quat is not a unit quaternion"
 
 
 class Plausibility:
@@ -67,7 +72,7 @@ class Plausibility:
         if (jumped or values.shape != self._low.shape or not np.isfinite(values).all()
                 or ((values < self._low) | (values > self._high)).any()):
             return self._first_fault(readings, jump if jumped else 0.0, elapsed_s)
-        return self._quat_fault(readings.imu_quat)
+        return None if self._unit_norm(readings.imu_quat) else _NOT_UNIT  # its entries are in the intervals
 
     def _first_fault(self, readings: SensorReadings, jump: float, elapsed_s: float) -> str | None:
         """What :meth:`fault` reports, the checks one by one in order (``jump``: the encoders' jump, rad,
@@ -88,11 +93,11 @@ class Plausibility:
             largest = float(np.abs(getattr(readings, name)).max())
             if largest > bound:
                 return f"{name} reads {largest:.3g}, beyond {bound:.3g}"
-        return self._quat_fault(readings.imu_quat)
-
-    def _quat_fault(self, quat: FloatArray) -> str | None:
-        """Whether the IMU quaternion is not of unit norm (within the tolerance)."""
-        tolerance = self.limits.quat_norm_tolerance
-        if np.abs(quat).max() > 1.0 + tolerance or abs(float(np.linalg.norm(quat)) - 1.0) > tolerance:
-            return "imu_quat is not a unit quaternion"
+        quat = readings.imu_quat
+        if np.abs(quat).max() > 1.0 + lim.quat_norm_tolerance or not self._unit_norm(quat):
+            return _NOT_UNIT
         return None
+
+    def _unit_norm(self, quat: FloatArray) -> bool:
+        """Whether the IMU quaternion's norm is 1 within the tolerance (‖q‖ = √(q·q), as ``np.linalg.norm``)."""
+        return not abs(math.sqrt(float(quat @ quat)) - 1.0) > self.limits.quat_norm_tolerance

@@ -31,7 +31,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.robot.model import RobotModel
+from poise.robot.model import RobotModel, as_index
 from poise.robot.wrench import WrenchDistributor, WrenchLimits
 
 FloatArray = NDArray[np.float64]
@@ -59,6 +59,8 @@ class ServoCommand:
         self._jac_r = np.zeros((3, model.nv))
         self._contact = np.zeros((12, model.nv))
         self._base = slice(robot.root_dof, robot.root_dof + 6)
+        self._joint_qpos, self._joint_dof = as_index(robot.joint_qpos), as_index(robot.joint_dof)
+        self._forces = np.zeros(model.nv)
         foot = robot.feet[0].spec
         self.distributor = WrenchDistributor(foot.sole_x_m, foot.sole_y_m, limits)
 
@@ -71,7 +73,7 @@ class ServoCommand:
         mujoco.mj_kinematics(model, data)
         mujoco.mj_comPos(model, data)
         mujoco.mj_comVel(model, data)
-        forces = np.zeros(model.nv)
+        forces = self._forces
         data.qacc[:] = 0.0 if qacc is None else qacc
         mujoco.mj_rne(model, data, 1, forces)  # M(q) q̈ + h(q, q̇)
         for k, foot in enumerate(robot.feet):
@@ -80,14 +82,13 @@ class ServoCommand:
             self._contact[6 * k + 3 : 6 * k + 6] = self._jac_r
         wrenches = self.distributor.solve(self._contact[:, self._base].T, forces[self._base])
         torques = forces - self._contact.T @ wrenches
-        return torques[robot.joint_dof]
+        return torques[self._joint_dof]
 
     def targets(self, qpos: FloatArray, qvel: FloatArray | None = None, qacc: FloatArray | None = None) -> FloatArray:
         """Servo targets (rad) under which the joints carry the motion's torques."""
-        robot = self.robot
         torques = self.joint_torques(qpos, qvel, qacc)
-        joint_velocity = 0.0 if qvel is None else qvel[robot.joint_dof]
-        return qpos[robot.joint_qpos] + (torques + self.kv * joint_velocity) / self.kp
+        joint_velocity = 0.0 if qvel is None else qvel[self._joint_dof]
+        return qpos[self._joint_qpos] + (torques + self.kv * joint_velocity) / self.kp
 
 
 def tracking_schedule(robot: RobotModel, qpos: FloatArray, qvel: FloatArray, qacc: FloatArray, period_s: float,
