@@ -68,9 +68,10 @@ from poise.control.registry import CONTROLLERS
 from poise.epsac import Epsac
 import poise
 from poise.robot.ik import LegIK
-from poise.types import BodyReference, rotation_error
+from poise.rotations import rotation_error
+from poise.types import BodyReference
 from poise.robot.model import RobotModel
-from poise.robot.registry import robot_spec
+from poise.robot.registry import load_robot
 from poise.robot.servo import ServoCommand
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -368,8 +369,8 @@ def closed_loop(rounds: int, machine: Machine) -> tuple[dict[str, LoopStats], tu
 
 
 def controller_robot() -> RobotModel:
-    spec = robot_spec("coman")
-    return RobotModel(spec, mujoco.MjModel.from_xml_path(str(spec.model_file)))
+    spec = load_robot("coman")
+    return RobotModel(spec, spec.compile())
 
 
 def references_from(ref_log: dict) -> list[BodyReference]:
