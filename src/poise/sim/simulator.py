@@ -49,7 +49,7 @@ from poise.robot.servo import ServoCommand
 from poise.robot.target_guard import TargetGuard
 from poise.sim.disturbances import Ball, Push, add_ball, resolve_point
 from poise.sim.falls import FallClassifier
-from poise.sim.log import RunLog
+from poise.sim.log import CHANNELS, RunLog
 from poise.sim.mismatch import apply_mismatch
 from poise.sim.sensor_model import SensorModel
 from poise.sim.truth import TrueState, TruthProbe
@@ -286,7 +286,7 @@ class Simulator:
                 force: FloatArray) -> None:
         """One row of the log: truth, what the actuators did, and the pipeline's report if the targets carry one."""
         data = self.data
-        self._log.record({
+        row = {
             "time_s": now,
             "com_true_m": truth.com_m,
             "com_velocity_true_m_s": truth.com_velocity_m_s,
@@ -300,8 +300,12 @@ class Simulator:
             "contact_force_z_n": truth.contact_force_z_n,
             "target_guarded": float(guarded),
             "qpos": self._qpos_now,
-            **_report_channels(targets.report),
-        })
+        }
+        if targets.report is not None:
+            row.update(_report_channels(targets.report))
+        else:  # commands from elsewhere: nothing estimated, no QP solved, no reading flagged
+            row.update({name: np.nan for name in CHANNELS if name not in row}, sensor_fault=0.0, qp_infeasible=0.0)
+        self._log.record(row)
 
     def _target_guard(self, data: mujoco.MjData) -> TargetGuard:
         """The last guard for this run's actuation: per control period on the servos' targets, per
@@ -322,10 +326,8 @@ class Simulator:
         return self.push.apply(self.sim_robot.model, data)
 
 
-def _report_channels(report: StepReport | None) -> dict[str, object]:
-    """The log's channels of what the controller estimated and commanded (NaN without a report)."""
-    if report is None:
-        return {name: np.nan for name in _REPORT_CHANNELS} | {"sensor_fault": 0.0, "qp_infeasible": 0.0}
+def _report_channels(report: StepReport) -> dict[str, object]:
+    """The log's channels of what the controller estimated and commanded."""
     state, reference = report.state, report.reference
     return {
         "com_est_m": state.com_m,
@@ -350,14 +352,6 @@ def _report_channels(report: StepReport | None) -> dict[str, object]:
         "sensor_fault": float(state.fault is not None),
         "qp_infeasible": float(reference.qp_infeasible),
     }
-
-
-#: The log channels a pipeline's report fills (NaN for targets without one).
-_REPORT_CHANNELS = (
-    "com_est_m", "com_velocity_est_m_s", "zmp_est_m", "zmp_margin_est_m", "torso_pitch_est_rad",
-    "torso_roll_est_rad", "torso_pitch_rate_est_rad_s", "torso_roll_rate_est_rad_s", "support_tilt_est_rad",
-    "pelvis_ref_m", "torso_pitch_ref_rad", "torso_roll_ref_rad", "joint_positions_rad", "foot_loads_n",
-    "ik_error_m", "estimator_us", "controller_us", "ik_us")
 
 
 def run_metrics(result: RunResult) -> dict[str, float | bool]:
