@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from poise.argument_parser import EXIT_USAGE, OneLineParser
-from poise.errors import ConfigError
+from poise.errors import PoiseError
 from poise.experiments.sweep.plan import load_sweep
 from poise.experiments.sweep.runner import run_sweep
 from poise.experiments.sweep.schema import SweepError
@@ -91,7 +91,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.handler(args))
-    except ConfigError as error:
+    except PoiseError as error:
         sys.stderr.write(f"poise: error: {error}\n")
         return EXIT_USAGE
     except KeyboardInterrupt:
