@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
+import poise
+from poise.control.integrated import Integrated, IntegratedNoCompensation
+from poise.models import hip_compensation
+from poise.rotations import rotation_from_pitch_roll
 from sim_helpers import PAPER_PUSH, run
 
 NECK_PUSH = {**PAPER_PUSH, "at_s": 1.5}
@@ -16,11 +22,32 @@ def test_both_stay_up_under_the_paper_push() -> None:
         assert not run(name, duration_s=5.0, push=NECK_PUSH).result.fell, name
 
 
-def test_compensation_lets_the_trunk_turn_more() -> None:
-    """The paper's ordering, measured: NI's CoM controller fights the trunk's rotation, so NI pitches less than I."""
-    ni = run("integrated-ni", duration_s=5.0, push=NECK_PUSH).metrics
-    integrated = run("integrated", duration_s=5.0, push=NECK_PUSH).metrics
-    assert ni["torso_pitch_max_deg"] < integrated["torso_pitch_max_deg"]
+def test_compensation_moves_the_hip_by_eq_16_with_its_velocity_and_no_acceleration() -> None:
+    """I's pelvis reference is NI's plus Δr(R_ref) − Δr(R_measured) (eq. 16), its velocity NI's plus
+    −U_B/(U_B + L_B)·ω_ref × R_ref·r_com, its acceleration NI's (not fed forward: see the module)."""
+    sim = poise.Simulator(poise.Scenario(duration_s=1.0))
+    pipeline = poise.BalancePipeline(sim.robot, "integrated")
+    state = pipeline.step(sim.reset()).report.state
+    tilted = replace(state, torso_pitch_rad=state.torso_pitch_rad + 0.1, torso_roll_rate_rad_s=0.3)
+    info = pipeline.info
+    references = {}
+    for controller in (IntegratedNoCompensation(), Integrated()):
+        controller.reset(state, info)
+        references[controller.name] = (controller, controller.step(tilted))
+    ni, i = references["integrated-ni"][1], references["integrated"][1]
+    assert (i.torso_pitch_rad, i.torso_roll_rad) == (ni.torso_pitch_rad, ni.torso_roll_rad)
+    standing_t = rotation_from_pitch_roll(info.standing_torso_pitch_rad, info.standing_torso_roll_rad).T
+    reference = rotation_from_pitch_roll(i.torso_pitch_rad, i.torso_roll_rad) @ standing_t
+    measured = rotation_from_pitch_roll(tilted.torso_pitch_rad, tilted.torso_roll_rad) @ standing_t
+    masses = (info.upper_body_mass_kg, info.leg_mass_kg)
+    r_com = info.upper_body_com_from_hip_m
+    shift = hip_compensation(reference, r_com, *masses) - hip_compensation(measured, r_com, *masses)
+    assert np.linalg.norm(shift) > 0.005  # 0.1 rad of trunk pitch the attitude loop takes back
+    np.testing.assert_allclose(i.pelvis_position_m - ni.pelvis_position_m, shift, atol=1e-12)
+    omega = np.array([i.torso_roll_rate_rad_s, i.torso_pitch_rate_rad_s, 0.0])
+    velocity = -masses[0] / sum(masses) * np.cross(omega, reference @ r_com)
+    np.testing.assert_allclose(i.pelvis_velocity_m_s - ni.pelvis_velocity_m_s, velocity, atol=1e-12)
+    np.testing.assert_array_equal(i.pelvis_acceleration_m_s2, ni.pelvis_acceleration_m_s2)
 
 
 def test_returns_to_the_initial_posture() -> None:

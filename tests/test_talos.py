@@ -55,3 +55,17 @@ def test_talos_recovers_from_a_modest_pelvis_push(controller: str) -> None:
     assert not outcome.result.fell
     assert outcome.metrics["com_dev_max_m"] < 0.04
     assert abs(outcome.metrics["com_final_offset_m"]) < 0.01
+
+
+@pytest.mark.parametrize("controller", ["open-loop", "integrated"])
+def test_talos_stands_a_neck_push_the_standing_posture_stands(controller: str) -> None:
+    """300 N for 0.1 s at the neck (19 N·s high on a 90 kg robot): the open loop stands it, so integrated must.
+
+    With the three-mass compensation's pelvis acceleration fed forward, integrated fell here (trunk
+    pitched 35°, ZMP at the heel): :mod:`poise.control.integrated`.
+    """
+    push = {"peak_n": 300.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}
+    outcome = poise.run(build_scenario({"robot": str(TALOS), "controller": controller, "duration_s": 3.0,
+                                           "push": push}, "t"))
+    assert not outcome.result.fell
+    assert outcome.metrics["torso_pitch_max_deg"] < 10.0

@@ -9,7 +9,17 @@ three-mass compensation of the seed's equation (16): the hip moves by
 the CoM of pelvis and upper body where it was, and the two controllers are
 decoupled. Because each reference starts from the measured state, the hip
 moves by the change of Δr from the measured to the reference torso
-orientation, with its velocity and acceleration (d/dt of R·r_com = ω × R·r_com).
+orientation, with its velocity (d/dt of R·r_com = ω × R·r_com).
+
+Its acceleration, −U_B/(U_B + L_B)·(α × R·r_com + ω × (ω × R·r_com)), is not
+fed forward. Measured on PAL's Talos (examples/talos_urdf.yaml: U_B 0.61 of
+the mass, r_com 0.38 m above the hip; COMAN 0.48 and 0.23 m), the servos'
+torque for that pelvis acceleration, on top of the attitude loop's own
+angular acceleration, drove the ZMP to the heel and the trunk to 35° under
+a 300 N, 0.1 s neck push that the open loop, zmp and NI stand; without it I
+stands (1.1°), and a 521 N pelvis push too. On COMAN's no-harm grid it cost 4
+of I's 158 standing pushes of 252 (the 450 N forward pelvis push and 285 N
+diagonal torso pushes; the open loop stands none of them) and no harm.
 
 The attitude loops of I and NI (:data:`INTEGRATED_ATTITUDE`) differ from the
 attitude controller's pitch loop: the seed's first-order reference (α = 0.995),
@@ -73,10 +83,9 @@ class IntegratedNoCompensation(Stabilizer):
         angle, rate, angular_acceleration = self.attitude.torso_motion(state)
         pelvis, pelvis_velocity, pelvis_acceleration = self.pelvis_motion(state, step, velocity, acceleration)
         if self.compensate:
-            shift, shift_velocity, shift_acceleration = self._compensation(state, angle, rate, angular_acceleration)
+            shift, shift_velocity = self._compensation(state, angle, rate)
             pelvis += shift
             pelvis_velocity += shift_velocity
-            pelvis_acceleration += shift_acceleration
         return BodyReference(
             pelvis, angle[0], angle[1],
             pelvis_velocity_m_s=pelvis_velocity, pelvis_acceleration_m_s2=pelvis_acceleration,
@@ -89,9 +98,9 @@ class IntegratedNoCompensation(Stabilizer):
         """Whether any of the four loops' QPs had no solution inside its bounds in the last step."""
         return self.zmp.qp_infeasible() or self.attitude.qp_infeasible()
 
-    def _compensation(self, state: RobotState, angle: FloatArray, rate: FloatArray,
-                      angular_acceleration: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """The hip's move from the measured to the reference torso orientation (eq. 16), and its rates."""
+    def _compensation(self, state: RobotState, angle: FloatArray,
+                      rate: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The hip's move from the measured to the reference torso orientation (eq. 16), and its velocity."""
         info, standing_t = self.info, self._standing_t
         r_com = info.upper_body_com_from_hip_m
         ratio = info.upper_body_mass_kg / (info.upper_body_mass_kg + info.leg_mass_kg)
@@ -103,14 +112,9 @@ class IntegratedNoCompensation(Stabilizer):
         shift = (hip_compensation(reference, r_com, info.upper_body_mass_kg, info.leg_mass_kg)
                  - hip_compensation(turn(state.torso_pitch_rad, state.torso_roll_rad), r_com,
                                     info.upper_body_mass_kg, info.leg_mass_kg))
-        # ω × (R r_com) and its derivative in plain floats (3-vectors: numpy's calls cost more than the sums)
-        rotated = (reference @ r_com).tolist()
-        omega = (float(rate[1]), float(rate[0]), 0.0)
-        alpha = (float(angular_acceleration[1]), float(angular_acceleration[0]), 0.0)
-        spin = cross(omega, rotated)
-        velocity = [-ratio * c for c in spin]
-        acceleration = [-ratio * (a + b) for a, b in zip(cross(alpha, rotated), cross(omega, spin))]
-        return shift, np.array(velocity), np.array(acceleration)
+        # −ratio · ω × (R r_com) in plain floats (3-vectors: numpy's calls cost more than the sums)
+        spin = cross((float(rate[1]), float(rate[0]), 0.0), (reference @ r_com).tolist())
+        return shift, np.array([-ratio * c for c in spin])
 
 
 class Integrated(IntegratedNoCompensation):
