@@ -207,3 +207,52 @@ def test_a_second_reset_starts_the_same_run_again(actuation: str) -> None:
         logs.append(sim.result().log)
     for name in ("qpos", "joint_targets_rad", "com_est_m"):
         np.testing.assert_array_equal(logs[0][name], logs[1][name], err_msg=name)
+
+
+def test_wrong_calls_and_arguments_name_the_parameter() -> None:
+    """A positional mapping, a robust strength out of [0, 1], a progress that is no function: one-line ConfigErrors
+    naming the parameter (a TypeError, an accepted 2 or NaN, and a TypeError at the first period before)."""
+    with pytest.raises(poise.ConfigError, match=r"^Scenario: give the fields by name"):
+        poise.Scenario({"duration_s": 1.0})  # type: ignore[misc]
+    sim = poise.Simulator({"duration_s": 0.1})
+    for strength in (2.0, float("nan"), "0.5", True):
+        with pytest.raises(poise.ConfigError, match=r"^robust_strength: must be None or a number in \[0, 1\]"):
+            poise.BalancePipeline(sim.robot, "integrated", robust_strength=strength)  # type: ignore[arg-type]
+    with pytest.raises(poise.ConfigError, match="^robust_mode: must be None or one of robust, nominal, matched"):
+        poise.BalancePipeline(sim.robot, "integrated", robust_mode="robustest")
+    with pytest.raises(poise.ConfigError, match="^run: progress: expected a function"):
+        poise.run({"duration_s": 0.1}, progress=5)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("actuation, targets, expected", [
+    ("series-elastic", poise.JointTargets([["a"] * 25]), r"joint targets \(JointTargets.positions_rad\) must be a number"),
+    ("series-elastic", poise.JointTargets([[0.0] * 25, [0.0]]), r"joint targets \(JointTargets.positions_rad\) must be"),
+    ("stiff", poise.JointTargets(np.zeros((1, 25)), np.zeros((1, 3))),
+     r"joint target velocities \(JointTargets.velocities_rad_s\) must have the positions' shape \(1, 25\)"),
+])
+def test_targets_of_the_wrong_kind_are_named(actuation: str, targets: poise.JointTargets, expected: str) -> None:
+    """Text, ragged rows and velocities of another shape: a ValueError naming the field (numpy's own before)."""
+    sim = poise.Simulator(poise.Scenario(duration_s=0.1, actuation=actuation))
+    sim.reset()
+    with pytest.raises(ValueError, match=expected):
+        sim.step(targets)
+
+
+@pytest.mark.parametrize("field, value, expected", [
+    ("joint_positions_rad", np.zeros(3), r"joint_positions_rad: expected shape \(25,\); got shape \(3,\)"),
+    ("imu_quat", np.zeros(3), r"imu_quat: expected shape \(4,\); got shape \(3,\)"),
+    ("foot_forces_n", np.zeros(3), r"foot_forces_n: expected shape \(2, 3\); got shape \(3,\)"),
+    ("imu_gyro_rad_s", np.array(["a", "b", "c"]), r"imu_gyro_rad_s: expected an array of numbers of shape \(3,\)"),
+    ("imu_acc_m_s2", None, r"imu_acc_m_s2: expected an array of numbers"),
+])
+@pytest.mark.parametrize("started", [False, True])
+def test_readings_of_the_wrong_shape_are_named(field: str, value: object, expected: str, started: bool) -> None:
+    """A program's readings of the wrong shape or kind: a ConfigError naming the field, before the pipeline starts
+    and after (numpy's broadcast errors, an IndexError, a TypeError, or a 3-entry quaternion accepted, before)."""
+    sim = poise.Simulator(poise.Scenario(duration_s=0.1))
+    readings = sim.reset()
+    pipeline = poise.BalancePipeline(sim.robot)
+    if started:
+        pipeline.step(readings)
+    with pytest.raises(poise.ConfigError, match=f"^readings: {expected}"):
+        pipeline.step(poise.SensorReadings(**{**readings.__dict__, field: value}))

@@ -241,3 +241,24 @@ def test_an_unusable_mujoco_gl_is_one_line() -> None:
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert result.stderr.splitlines() == [result.stderr.strip()] and "MUJOCO_GL='garbage'" in result.stderr
     assert "MUJOCO_GL=egl" in result.stderr
+
+
+def test_python_dash_m_poise_is_the_command_line() -> None:
+    """`python -m poise` runs `poise` (it had no __main__: "No module named poise.__main__")."""
+    result = subprocess.run([sys.executable, "-m", "poise", "describe", "--robot", "nosuch"], capture_output=True,
+                            text=True, timeout=120)
+    assert result.returncode == 2 and result.stderr.startswith("poise: error: --robot: unknown robot 'nosuch'")
+    assert subprocess.run([sys.executable, "-m", "poise", "--help"], capture_output=True, text=True,
+                          timeout=120).stdout.startswith("usage: poise")
+
+
+def test_both_command_lines_report_bad_input_as_one_clipped_line(capsys: pytest.CaptureFixture[str]) -> None:
+    """`poise` and `python -m poise.experiments.sweep` share usage_error: one line of at most 1,000 characters
+    (the sweep's own printed the whole message)."""
+    from poise.argument_parser import EXIT_USAGE, usage_error
+    from poise.errors import MESSAGE_CHARS, PoiseError
+
+    assert usage_error(PoiseError("x" * 5000 + "\nsecond line")) == EXIT_USAGE
+    err = capsys.readouterr().err
+    assert err.startswith("poise: error: xxx") and err.count("\n") == 1
+    assert len(err) <= len("poise: error: \n") + MESSAGE_CHARS

@@ -112,3 +112,26 @@ def test_wrong_types_in_models_name_the_parameter(name: str, build: object) -> N
     """The plant and disturbance constructors name the parameter of the wrong type or shape."""
     with pytest.raises(ValueError, match=rf"\b{name}\b"):
         build()  # type: ignore[operator]
+
+
+@pytest.mark.parametrize("name, call", [
+    ("n2", lambda m: Epsac(m, n2=[1] * 10**6)),
+    ("u_min", lambda m: Epsac(m, u_min=[math.nan] * 10**6)),
+    ("setpoint", lambda m: Epsac(m).step(0.0, [[1.0], 2.0] * 10**6)),
+    ("y_measured", lambda m: Epsac(m).step([1.0] * 10**6, 0.0)),
+    ("num", lambda m: LinearModel.from_transfer_function("x" * 10**6, [1.0, -0.5], 0.01)),
+])
+def test_a_huge_value_is_quoted_short(stable: LinearModel, name: str, call: object) -> None:
+    """A million-entry list or string in the wrong place is named with at most 80 characters of it (the whole
+    repr, megabytes, was the message before)."""
+    with pytest.raises(ValueError, match=rf"^{name}\b") as error:
+        call(stable)  # type: ignore[operator]
+    assert len(str(error.value)) < 200
+
+
+def test_a_match_error_of_the_wrong_shape_is_named(stable: LinearModel) -> None:
+    """``match_error`` is checked by its own name (the message said ``error``, matched_weight's parameter)."""
+    with pytest.raises(ValueError, match=r"^match_error must have shape \(20,\); got shape \(2,\)"):
+        Epsac(stable, robust=0.5, robust_via="penalty", match_error=[1.0, 2.0])
+    with pytest.raises(ValueError, match=r"^match_error must be finite"):
+        Epsac(stable, robust=0.5, robust_via="penalty", match_error=[math.nan] * 20)

@@ -262,6 +262,7 @@ def test_malformed_sweep_file_is_one_line_exit_2_and_writes_nothing(tmp_path: Pa
     ("grid:\n  seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\nrandom: {draws: 1000000, parameters: {seed: [1, 2]}}\n",
      "10 × 1000000 random draws = 10,000,000 runs; a sweep holds at most 1,000,000"),
     ("push: {peak_n: 50, duraton_s: 0.1}\n", "push.duraton_s: unknown field"),
+    ("- 1\n", "must be a mapping of sweep keys and scenario fields, not list"),
 ])
 def test_bad_sweep_fields_are_named_on_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
                                                 text: str, field: str) -> None:

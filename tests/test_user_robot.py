@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import mujoco
@@ -175,3 +178,67 @@ def test_a_limit_out_of_range_is_named(tmp_path: Path) -> None:
     with pytest.raises(ConfigError) as error:
         load_robot_spec(write(tmp_path, fields))
     assert "limits.max_gyro_rad_s: Input should be greater than 0" in one_line(error)
+
+
+@pytest.mark.parametrize("where, value, expected", [
+    (("upper_mass_kg",), float("inf"), "upper_mass_kg: Input should be a finite number (got inf)"),
+    (("upper_mass_kg",), True, "upper_mass_kg: Input should be a valid number (got True)"),
+    (("feet", "left", "ft_height_m"), True, "feet.left.ft_height_m: Input should be a valid number (got True)"),
+    (("feet", "left", "sole_x_m"), [-0.07, float("inf")], "feet.left.sole_x_m.1: Input should be a finite number"),
+    (("name",), "x" * 900_000, "name: String should have at most 200 characters (got 'xxx"),
+    (("torso_body",), ["x" * 900_000], "torso_body: Input should be a valid string (got ['xxx"),
+    (("pelvis_body",), "", "pelvis_body: String should have at least 1 character"),
+])
+def test_spec_numbers_are_finite_and_names_short(tmp_path: Path, where: tuple[str, ...], value: object,
+                                                 expected: str) -> None:
+    """A spec file's numbers are finite numbers (no bool, NaN or infinity: an infinite mass or sole was read
+    before) and its names 1 to 200 characters, each refused on one short line quoting the value short."""
+    fields = coman_fields()
+    holder = fields
+    for key in where[:-1]:
+        holder = holder[key]
+    holder[where[-1]] = value
+    with pytest.raises(ConfigError) as error:
+        load_robot_spec(write(tmp_path, fields))
+    message = one_line(error)
+    assert expected in message and len(message) < 400
+
+
+def test_a_huge_unknown_key_and_many_problems_stay_short(tmp_path: Path) -> None:
+    """A 900 kB unknown key is quoted short; 30 bad waist joints are listed up to the limit, the rest counted."""
+    fields = coman_fields()
+    fields["k" * 900_000] = 1
+    fields["waist_joints"] = [1] * 30
+    with pytest.raises(ConfigError) as error:
+        load_robot_spec(write(tmp_path, fields))
+    message = one_line(error)
+    assert "unknown field" in message and "… and 23 more" in message and len(message) < 2000
+
+
+def test_a_model_name_the_system_refuses_is_no_such_file(tmp_path: Path) -> None:
+    """A 300-character file name (longer than a file system takes) is "no such file", quoted short (an
+    OSError traceback before)."""
+    fields = coman_fields()
+    fields["model"] = "m" * 300 + ".xml"
+    with pytest.raises(ConfigError, match="model: no such file") as error:
+        load_robot_spec(write(tmp_path, fields))
+    assert len(one_line(error)) < 500
+
+
+def test_a_model_that_is_no_mjcf_or_urdf_is_refused_before_mujoco_reads_it(tmp_path: Path) -> None:
+    """`model: /etc/passwd` is named by the spec (MuJoCo itself printed a warning on stderr and wrote
+    MUJOCO_LOG.TXT in the working folder); a top-level list is no mapping of spec fields."""
+    code = ("import sys; from poise.robot.user_robot import load_robot_spec\n"
+            "try:\n    load_robot_spec('robot.yaml')\nexcept Exception as e:\n    print(type(e).__name__, e)\n")
+    fields = coman_fields()
+    fields["model"] = "/etc/passwd"
+    write(tmp_path, fields)
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parent.parent / "src")}
+    result = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
+                            timeout=120)
+    assert result.stdout.strip().endswith("model: must name an MJCF (.xml) or a URDF (.urdf) file (got '/etc/passwd')")
+    assert result.stdout.startswith("ConfigError") and result.stderr == ""
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["robot.yaml"]
+    (tmp_path / "robot.yaml").write_text("- 1\n")
+    with pytest.raises(ConfigError, match="must be a mapping of robot spec fields, not list"):
+        load_robot_spec(tmp_path / "robot.yaml")

@@ -49,9 +49,10 @@ def test_aliases_and_merge_keys_that_stay_small_are_read(tmp_path: Path) -> None
                                      "push: " + "{k: " * 5000 + "1" + "}" * 5000 + "\n",
                                      "".join("  " * i + "k:\n" for i in range(200)) + "  " * 200 + "1\n"])
 def test_deep_nesting_is_one_line_not_a_recursion_error(tmp_path: Path, content: str) -> None:
-    """5,000 nested lists or mappings, 200 indented mappings: one line saying so (poise's limit or libyaml's)."""
+    """5,000 nested lists or mappings, 200 indented mappings: one line naming poise's limit (libyaml's own
+    scanner meets 5,000 flow lists first: its "exceeded maximum nesting depth" says the same, with the limit)."""
     message = _refusal(tmp_path, content)
-    assert f"nested deeper than {MAX_DEPTH} levels" in message or "exceeded maximum nesting depth" in message
+    assert f"nested deeper than {MAX_DEPTH} levels" in message and len(message) < 300
 
 
 def test_nesting_within_the_limit_is_read(tmp_path: Path) -> None:

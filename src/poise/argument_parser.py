@@ -1,7 +1,7 @@
 """The parser of poise's command lines: argparse with one-line errors (exit status 2).
 
 ``poise`` (:mod:`poise.cli`) and ``python -m poise.experiments.sweep`` both
-parse with :class:`OneLineParser`.
+parse with :class:`OneLineParser` and report bad input with :func:`usage_error`.
 """
 
 from __future__ import annotations
@@ -14,6 +14,12 @@ from poise.errors import MESSAGE_CHARS, clip
 
 #: Exit status of a command line given bad input.
 EXIT_USAGE = 2
+
+
+def usage_error(problem: object) -> int:
+    """Print ``poise: error: PROBLEM`` on stderr, one line of at most MESSAGE_CHARS; the exit status of bad input."""
+    sys.stderr.write(f"poise: error: {clip(str(problem), MESSAGE_CHARS)}\n")
+    return EXIT_USAGE
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -16,8 +16,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from poise import __version__
-from poise.argument_parser import EXIT_USAGE, OneLineParser
-from poise.errors import MESSAGE_CHARS, PoiseError, clip
+from poise.argument_parser import OneLineParser, usage_error
+from poise.errors import PoiseError, clip
 
 #: Exit status when the reader of stdout went away (``poise describe | head``): 128 + SIGPIPE, as a shell reports it.
 EXIT_BROKEN_PIPE = 141
@@ -428,16 +428,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     problem = _mujoco_problem()
     if problem is not None:
-        sys.stderr.write(f"poise: error: {problem}\n")
-        return EXIT_USAGE
+        return usage_error(problem)
     try:
         args = build_parser().parse_args(argv)
         status = int(args.handler(args))
         sys.stdout.flush()  # a closed pipe is reported here, not at exit
         return status
     except PoiseError as error:
-        sys.stderr.write(f"poise: error: {clip(str(error), MESSAGE_CHARS)}\n")
-        return EXIT_USAGE
+        return usage_error(error)
     except KeyboardInterrupt:
         sys.stderr.write("poise: interrupted\n")
         return 130

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 
 from poise.config import Scenario, as_scenario
 from poise.control.base import Stabilizer
+from poise.errors import ConfigError
 from poise.pipeline import BalancePipeline
 from poise.sim.simulator import RunResult, Simulator, run_metrics
 
@@ -48,9 +49,12 @@ def run(scenario: Scenario | Mapping[str, object], controller: Stabilizer | None
         progress: called with the simulated time (s) every :data:`PROGRESS_EVERY` periods and at the end.
 
     Raises:
-        poise.errors.ConfigError: scenario fields out of range (one line naming the field).
+        poise.errors.ConfigError: scenario fields out of range (one line naming the field), a progress that
+            is no function.
     """
     scenario = as_scenario(scenario)
+    if progress is not None and not callable(progress):
+        raise ConfigError(f"run: progress: expected a function of the simulated time, or None; got {type(progress).__name__}")
     sim = Simulator(scenario)
     pipeline = BalancePipeline(sim.robot, controller if controller is not None else scenario.controller,
                                robust_strength=scenario.robust_strength, robust_mode=scenario.robust_mode)

@@ -82,8 +82,28 @@ class SensorReadings:
     def values(self) -> FloatArray:
         """Every reading but the time in one vector, the fields in :data:`ARRAYS` order (a copy)."""
         return np.concatenate((self.joint_positions_rad, self.joint_velocities_rad_s, self.imu_quat,
-                               self.imu_gyro_rad_s, self.imu_acc_m_s2, self.foot_forces_n.ravel(),
-                               self.foot_torques_nm.ravel()))
+                               self.imu_gyro_rad_s, self.imu_acc_m_s2, np.ravel(self.foot_forces_n),
+                               np.ravel(self.foot_torques_nm)))
+
+    def check_shapes(self, joints: int) -> None:
+        """Raise a one-line ConfigError naming the first field that is no array of numbers of its shape.
+
+        ``joints``: the robot's actuated joints (the encoders' length). A
+        reading of the wrong shape or kind is a program's mistake, not a
+        sensor's glitch: it is named, not held as a fault.
+        """
+        from poise.errors import ConfigError, quote  # numpy alone at import (see the module docstring)
+
+        shapes = {"joint_positions_rad": (joints,), "joint_velocities_rad_s": (joints,), "imu_quat": (4,),
+                  "imu_gyro_rad_s": (3,), "imu_acc_m_s2": (3,), "foot_forces_n": (2, 3), "foot_torques_nm": (2, 3)}
+        for name, shape in shapes.items():
+            value = getattr(self, name)
+            array = np.asarray(value) if isinstance(value, (np.ndarray, list, tuple)) else None
+            if array is None or array.dtype.kind not in "fiu":
+                raise ConfigError(f"readings: {name}: expected an array of numbers of shape {shape};"
+                                  f" got {quote(value)}")
+            if array.shape != shape:
+                raise ConfigError(f"readings: {name}: expected shape {shape}; got shape {array.shape}")
 
     def first_non_finite(self) -> str | None:
         """The name of the first field holding a NaN or an infinity, or None."""

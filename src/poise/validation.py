@@ -1,7 +1,8 @@
 """Validated input: what every pydantic model of poise shares.
 
 Numbers are :data:`Real` (finite, and never a bool: ``duration_s: true`` is
-refused) or :data:`Whole`; models derive from :class:`StrictModel` (frozen,
+refused) or :data:`Whole`; names in a model are :data:`Name` (1 to
+:data:`MAX_NAME` characters); models derive from :class:`StrictModel` (frozen,
 no unknown fields); every validation problem becomes one line naming the
 field and what it accepts (:func:`one_line_error`), a
 :class:`~poise.errors.ConfigError`. The scenario's models are in
@@ -15,7 +16,7 @@ import typing
 from pathlib import Path
 from typing import Annotated
 
-from pydantic import AllowInfNan, BaseModel, BeforeValidator, ConfigDict, Strict, ValidationError
+from pydantic import AllowInfNan, BaseModel, BeforeValidator, ConfigDict, Strict, StringConstraints, ValidationError
 
 from poise.errors import ConfigError, clip, quote
 from poise.yaml_file import read_yaml
@@ -41,6 +42,12 @@ Real = Annotated[float, Strict(), AllowInfNan(False), _number_from_text(float)]
 Whole = Annotated[int, Strict(), _number_from_text(int)]
 #: Largest seed: what an SQLite INTEGER column (the sweep's ``seed``) holds.
 MAX_SEED = 2**63 - 1
+#: Longest name of a body, joint, site, sensor or robot: every message that quotes one stays short.
+MAX_NAME = 200
+#: A name in a model (body, joint, site, sensor, keyframe, robot): 1 to MAX_NAME characters.
+Name = Annotated[str, StringConstraints(min_length=1, max_length=MAX_NAME)]
+#: Most problems :func:`one_line_error` lists with ``every=True`` (the rest are counted).
+MAX_PROBLEMS = 8
 
 
 class _OneLineConstruction(type(BaseModel)):  # pydantic's model metaclass
@@ -49,6 +56,9 @@ class _OneLineConstruction(type(BaseModel)):  # pydantic's model metaclass
     (``model_validate``, nested sections) does not pass through here and keeps pydantic's error."""
 
     def __call__(cls, *args: object, **fields: object) -> BaseModel:
+        if args:  # pydantic's own TypeError names no field
+            raise ConfigError(f"{cls.__name__}: give the fields by name, {cls.__name__}(field=value, …), or a mapping"
+                              f" as {cls.__name__}(**fields) (got {len(args)} positional argument(s))")
         try:
             return super().__call__(*args, **fields)
         except ValidationError as error:
@@ -94,38 +104,50 @@ def _model_at(model: type[BaseModel] | None, loc: tuple[int | str, ...]) -> type
     return model
 
 
-def one_line_error(error: ValidationError, source: str, model: type[BaseModel] | None = None) -> ConfigError:
-    """The first validation problem as ``source: field.path: message (got value)``.
-
-    An unknown field is reported before anything else (a misspelt field also
-    leaves the right one missing: the typo is the news); with ``model`` given,
-    the message lists the fields it has. A value is quoted short (:func:`quote`).
-    """
-    first = min(error.errors(), key=lambda e: e["type"] != "extra_forbidden")
-    loc = tuple(first["loc"])
-    problem = first.get("ctx", {}).get("error")
-    path = [clip(str(p)) for p in loc] + ([problem.field] if isinstance(problem, FieldProblem) else [])
+def _problem_text(problem: typing.Mapping[str, typing.Any], model: type[BaseModel] | None) -> str:
+    """One validation problem as ``field.path: message (got value)``, the value quoted short."""
+    loc = tuple(problem["loc"])
+    found = problem.get("ctx", {}).get("error")
+    path = [clip(str(p)) for p in loc] + ([found.field] if isinstance(found, FieldProblem) else [])
     field = ".".join(path) or "(top level)"
-    message = problem.message if isinstance(problem, FieldProblem) else first["msg"].removeprefix("Value error, ")
-    got = first.get("input")
-    got_text = "" if isinstance(got, dict) or isinstance(problem, FieldProblem) else f" (got {quote(got)})"
-    if first["type"] == "extra_forbidden":
+    message = found.message if isinstance(found, FieldProblem) else problem["msg"].removeprefix("Value error, ")
+    got = problem.get("input")
+    got_text = "" if isinstance(got, dict) or isinstance(found, FieldProblem) else f" (got {quote(got)})"
+    if problem["type"] == "extra_forbidden":
         holder = _model_at(model, loc)
         message = "unknown field" + (f"; fields here: {', '.join(holder.model_fields)}" if holder else "")
         got_text = ""
     elif isinstance(got, str) and quote(got) in message:
         got_text = ""  # the message quotes the value already
-    return ConfigError(f"{source}: {field}: {message}{got_text}")
+    return f"{field}: {message}{got_text}"
 
 
-def load_yaml(path: Path) -> dict:
-    """Read a YAML mapping through :func:`poise.yaml_file.read_yaml`: its limits, one-line errors."""
+def one_line_error(error: ValidationError, source: str, model: type[BaseModel] | None = None,
+                   every: bool = False) -> ConfigError:
+    """The first validation problem (``every``: each of them, at most :data:`MAX_PROBLEMS`) as
+    ``source: field.path: message (got value)``, problems joined by ``;``.
+
+    An unknown field is reported before anything else (a misspelt field also
+    leaves the right one missing: the typo is the news); with ``model`` given,
+    the message lists the fields it has. A value is quoted short (:func:`quote`).
+    """
+    problems = sorted(error.errors(), key=lambda e: e["type"] != "extra_forbidden")
+    shown = problems[:MAX_PROBLEMS] if every else problems[:1]
+    more = f"; … and {len(problems) - len(shown)} more" if every and len(problems) > len(shown) else ""
+    return ConfigError(f"{source}: " + "; ".join(_problem_text(p, model) for p in shown) + more)
+
+
+def load_yaml(path: Path, what: str = "scenario fields") -> dict:
+    """Read a YAML mapping through :func:`poise.yaml_file.read_yaml`: its limits, one-line errors.
+
+    ``what`` the mapping holds, for the error when the file holds something else ("robot spec fields").
+    """
     path = Path(path)
     data = read_yaml(path)
     if data is None:
         return {}
     if not isinstance(data, dict):
-        raise ConfigError(f"{clip(str(path), 200)}: must be a mapping of scenario fields, not {type(data).__name__}")
+        raise ConfigError(f"{clip(str(path), 200)}: must be a mapping of {what}, not {type(data).__name__}")
     return data
 
 

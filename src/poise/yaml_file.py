@@ -139,6 +139,8 @@ def parse_yaml(text: str, source: str) -> object:
         mark = getattr(error, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
         problem = getattr(error, "problem", None)
+        if problem and "maximum nesting depth" in problem:  # libyaml's scanner met it before _check_shape's limit
+            raise ConfigError(f"{source}: nested deeper than {MAX_DEPTH} levels{where}") from None
         raise ConfigError(f"{source}: not valid YAML{where}" + (f": {clip(problem)}" if problem else "")) from None
 
 

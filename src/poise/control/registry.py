@@ -66,14 +66,22 @@ def make_controller(name: str, robust_strength: float | None = None, robust_mode
             nominal G, strength 0, no move penalty) or ``"matched"`` (the nominal
             G with the move penalty that gives each loop the first move of the
             robust one: :func:`poise.epsac.matched_weight`).
+
+    Raises:
+        UnknownController: ``name`` is not registered.
+        ConfigError: a ``robust_strength`` outside [0, 1] (or no number), an unknown ``robust_mode``.
     """
     try:
         cls = CONTROLLERS[name]
-    except KeyError:
+    except (KeyError, TypeError):  # TypeError: a name that cannot be a key (a list)
         raise UnknownController(name) from None
+    strength_ok = isinstance(robust_strength, (int, float)) and not isinstance(robust_strength, bool) and (
+        0.0 <= robust_strength <= 1.0)
+    if robust_strength is not None and not strength_ok:
+        raise ConfigError(f"robust_strength: must be None or a number in [0, 1] (got {quote(robust_strength)})")
     if robust_mode is None:
         return cls() if robust_strength is None else cls.with_robust_strength(robust_strength)
     if robust_mode not in ROBUST_MODES:
-        raise ValueError(f"robust_mode must be one of {', '.join(ROBUST_MODES)}; got {robust_mode!r}")
+        raise ConfigError(f"robust_mode: must be None or one of {', '.join(ROBUST_MODES)} (got {quote(robust_mode)})")
     strength = 0.0 if robust_mode == "nominal" else 1.0 if robust_strength is None else robust_strength
     return cls.with_robust_strength(strength, "penalty" if robust_mode == "matched" else "svd")

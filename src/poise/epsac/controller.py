@@ -47,6 +47,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from poise.errors import quote
+
 from poise.epsac.disturbance import DisturbanceModel
 from poise.epsac.gain import matched_weight
 from poise.epsac.linear_maps import EpsacStep, linear_maps
@@ -93,7 +95,7 @@ def _bound_vector(name: str, value: ArrayLike | None, size: int, default: float)
         vector = as_float_array(name, value)
     if np.isnan(vector).any() or (vector == -default).any():
         raise ValueError(f"{name} must be a number, or {default:+} for no bound (NaN and {-default:+} are refused); "
-                         f"got {value!r}")
+                         f"got {quote(value)}")
     if vector.ndim == 0:
         return float(vector)
     if vector.shape != (size,):
@@ -181,25 +183,26 @@ class Epsac:
         input_disturbance_hz: float | None = None,
     ) -> None:
         if not isinstance(plant, LinearModel):
-            raise ValueError(f"plant must be a LinearModel; got {plant!r}")
+            raise ValueError(f"plant must be a LinearModel; got {quote(plant)}")
         if disturbance is not None and not isinstance(disturbance, DisturbanceModel):
-            raise ValueError(f"disturbance must be None or a DisturbanceModel; got {disturbance!r}")
+            raise ValueError(f"disturbance must be None or a DisturbanceModel; got {quote(disturbance)}")
         require_int_range("n1", n1, 0, MAX_HORIZON)
         require_int_range("n2", n2, max(n1, 1), MAX_HORIZON)
         require_int_range("nu", nu, 1, n2 - n1 + 1)
         if not (0.0 <= require_real("alpha", alpha) < 1.0):
-            raise ValueError(f"alpha must be in [0, 1); got {alpha!r}")
+            raise ValueError(f"alpha must be in [0, 1); got {quote(alpha)}")
         if not (math.isfinite(require_real("weight", weight)) and weight >= 0.0):
-            raise ValueError(f"weight must be finite and >= 0; got {weight!r}")
+            raise ValueError(f"weight must be finite and >= 0; got {quote(weight)}")
         strength = float(robust) if isinstance(robust, bool) else require_real("robust", robust)
         if not (0.0 <= strength <= 1.0):
-            raise ValueError(f"robust must be a bool or a strength in [0, 1]; got {robust!r}")
+            raise ValueError(f"robust must be a bool or a strength in [0, 1]; got {quote(robust)}")
         if robust_via not in ("svd", "penalty"):
-            raise ValueError(f"robust_via must be 'svd' or 'penalty'; got {robust_via!r}")
+            raise ValueError(f"robust_via must be 'svd' or 'penalty'; got {quote(robust_via)}")
         if input_disturbance_hz is not None and not (
             math.isfinite(require_real("input_disturbance_hz", input_disturbance_hz)) and input_disturbance_hz > 0
         ):
-            raise ValueError(f"input_disturbance_hz must be None or a finite frequency > 0 Hz; got {input_disturbance_hz!r}")
+            raise ValueError("input_disturbance_hz must be None or a finite frequency > 0 Hz;"
+                             f" got {quote(input_disturbance_hz)}")
         _require_bounded_growth(plant, n2)
         self.plant = plant
         self.n1, self.n2, self.nu = n1, n2, nu
@@ -216,7 +219,10 @@ class Epsac:
             raise ValueError(f"plant: its prediction over k = {n1}..{n2} overflows (inf/NaN entries in G): "
                              f"rescale the plant (a, b, c, d) or lower n2")
         if robust_via == "penalty":
-            error = None if match_error is None else as_float_array("match_error", match_error)
+            error = None
+            if match_error is not None:
+                error = as_shape("match_error", match_error, (self.predictor.steps.size,))
+                require_finite("match_error", error)
             self.weight = matched_weight(plant, n1, n2, nu, robust=strength, weight=self.weight, alpha=self.alpha,
                                          error=error)
             strength = 0.0
@@ -339,10 +345,10 @@ class Epsac:
                 the constructor's ``u_min``). The controller's state is left unchanged.
         """
         if not math.isfinite(require_real("y_measured", y_measured)):
-            raise ValueError(f"y_measured must be finite; got {y_measured!r}")
+            raise ValueError(f"y_measured must be finite; got {quote(y_measured)}")
         if isinstance(setpoint, (float, int)) and not isinstance(setpoint, bool):
             if not math.isfinite(setpoint):
-                raise ValueError(f"setpoint must be finite; got {setpoint!r}")
+                raise ValueError(f"setpoint must be finite; got {quote(setpoint)}")
             w_now, trajectory = float(setpoint), None
         else:
             trajectory = as_float_array("setpoint", setpoint)
@@ -360,7 +366,7 @@ class Epsac:
         else:
             x = as_shape("state", state, (self.plant.order,))
             if not np.isfinite(x).all():
-                raise ValueError(f"state must be finite (no NaN or inf); got {x!r}")
+                raise ValueError(f"state must be finite (no NaN or inf); got {quote(x)}")
         d_hat = self._d_hat
         if self._d_gain > 0.0 and state is not None:
             previous = self._x_measured

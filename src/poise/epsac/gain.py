@@ -32,6 +32,8 @@ import math
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from poise.errors import quote
 from scipy.optimize import brentq
 
 from poise.epsac.model import LinearModel
@@ -57,14 +59,14 @@ def nominal_g(plant: LinearModel, n1: int, n2: int, nu: int) -> FloatArray:
 def step_error(n1: int, n2: int, alpha: float = 0.0) -> FloatArray:
     """e_k = 1 − α^k, k = N1 … N2: R − Ȳ on a unit step of the set point, from rest."""
     if not (0.0 <= alpha < 1.0):
-        raise ValueError(f"alpha must be in [0, 1); got {alpha!r}")
+        raise ValueError(f"alpha must be in [0, 1); got {quote(alpha)}")
     return 1.0 - alpha ** prediction_steps(n1, n2).astype(float)
 
 
 def gain_row(g_used: FloatArray, weight: float = 0.0) -> FloatArray:
     """k, the first row of (G_usedᵀ G_used + λI)⁻¹ G_usedᵀ: u(t) − u(t−1) = k·(R − Ȳ)."""
     if not (math.isfinite(weight) and weight >= 0.0):
-        raise ValueError(f"weight must be finite and >= 0; got {weight!r}")
+        raise ValueError(f"weight must be finite and >= 0; got {quote(weight)}")
     nu = g_used.shape[1]
     return np.linalg.solve(g_used.T @ g_used + weight * np.eye(nu), g_used.T)[0]
 

@@ -26,6 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from poise.errors import quote
+
 FloatArray = NDArray[np.float64]
 
 
@@ -74,7 +76,7 @@ def robustify(g: FloatArray, strength: float = 1.0) -> RobustG:
         RobustG with G_c = P diag(σ + s(Σ_C − σ)) Vᵀ.
     """
     if not (0.0 <= strength <= 1.0):
-        raise ValueError(f"robust strength must be in [0, 1]; got {strength!r}")
+        raise ValueError(f"robust strength must be in [0, 1]; got {quote(strength)}")
     p, sigma, vt = np.linalg.svd(g, full_matrices=False)
     ratios = contribution_ratios(g)[: sigma.size]
     target = np.maximum(sigma, sigma[-1] + (sigma[0] - sigma[-1]) * ratios)

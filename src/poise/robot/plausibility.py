@@ -61,15 +61,26 @@ class Plausibility:
         ``last_positions_rad`` are the encoders of the last good sample,
         ``elapsed_s`` seconds ago: no joint may have moved further than
         ``max_joint_speed_rad_s`` allows in that time.
+
+        Raises:
+            ConfigError: a field of ``readings`` that is no array of numbers of its shape
+                (:meth:`~poise.types.SensorReadings.check_shapes`).
         """
         lim = self.limits
+        try:
+            values = readings.values()
+            well_formed = values.shape == self._low.shape and values.dtype.kind in "fiu"
+        except (TypeError, ValueError):  # ragged, or something that is no array
+            well_formed = False
+        if not well_formed:
+            readings.check_shapes(len(self.joint_low))  # a program's mistake: named (ConfigError)
+            values = readings.values()
         q = readings.joint_positions_rad
         jumped = False
         if last_positions_rad is not None:
             jump = float(np.abs(q - last_positions_rad).max())
             jumped = jump > lim.max_joint_speed_rad_s * elapsed_s
-        values = readings.values()
-        if (jumped or values.shape != self._low.shape or not np.isfinite(values).all()
+        if (jumped or not np.isfinite(values).all()
                 or ((values < self._low) | (values > self._high)).any()):
             return self._first_fault(readings, jump if jumped else 0.0, elapsed_s)
         return None if self._unit_norm(readings.imu_quat) else _NOT_UNIT  # its entries are in the intervals

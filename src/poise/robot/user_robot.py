@@ -34,13 +34,13 @@ import dataclasses
 import functools
 import re
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
 import mujoco
-from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic import Field, StringConstraints, ValidationError, field_validator, model_validator
 
-from poise.errors import ConfigError
-from poise.validation import Real, StrictModel, load_yaml
+from poise.errors import ConfigError, clip
+from poise.validation import Name, Real, StrictModel, load_yaml, one_line_error
 from poise.robot.limits import Limits
 from poise.robot.outfit import Drive, Outfit, SoleBuild, outfit
 from poise.robot.robot_data import example_robot_data_dir
@@ -50,30 +50,34 @@ from poise.robot.urdf import load_urdf
 
 #: ``model: example-robot-data:<robot>/<path>`` resolves inside the installed example-robot-data.
 ERD_PREFIX = "example-robot-data:"
+#: The model files a spec can name, by suffix: an MJCF or a URDF.
+MODEL_SUFFIXES = (".xml", ".urdf")
+#: A path in a spec file: 1 to 4,096 characters (Linux's PATH_MAX).
+PathText = Annotated[str, StringConstraints(min_length=1, max_length=4096)]
 
 
 class ImuFields(StrictModel):
     """The pelvis IMU: its site (axes = the pelvis's) and its three sensors."""
 
-    site: str
-    quat_sensor: str
-    gyro_sensor: str
-    acc_sensor: str
+    site: Name
+    quat_sensor: Name
+    gyro_sensor: Name
+    acc_sensor: Name
 
 
 class FootFields(StrictModel):
     """One foot (see :class:`~poise.robot.spec.FootSpec`)."""
 
-    sole_body: str
-    sole_site: str
-    sole_geom: str
-    force_sensor: str
-    torque_sensor: str
-    ft_site: str
-    ft_height_m: float = Field(gt=0, le=0.5, description="F/T sensor height above the sole plane (m)")
-    sole_x_m: tuple[float, float] = Field(description="sole extent along the foot about the sole site (m)")
-    sole_y_m: tuple[float, float] = Field(description="sole extent across the foot about the sole site (m)")
-    leg_joints: tuple[str, str, str, str, str, str] = Field(description="the six leg joints, hip to ankle")
+    sole_body: Name
+    sole_site: Name
+    sole_geom: Name
+    force_sensor: Name
+    torque_sensor: Name
+    ft_site: Name
+    ft_height_m: Real = Field(gt=0, le=0.5, description="F/T sensor height above the sole plane (m)")
+    sole_x_m: tuple[Real, Real] = Field(description="sole extent along the foot about the sole site (m)")
+    sole_y_m: tuple[Real, Real] = Field(description="sole extent across the foot about the sole site (m)")
+    leg_joints: tuple[Name, Name, Name, Name, Name, Name] = Field(description="the six leg joints, hip to ankle")
 
     @field_validator("sole_x_m", "sole_y_m")
     @classmethod
@@ -93,20 +97,20 @@ class FeetFields(StrictModel):
 class PushPointFields(StrictModel):
     """A push target: a site of a body, or the body's CoM."""
 
-    body: str
-    site: str | None = None
+    body: Name
+    site: Name | None = None
 
 
 class DriveFields(StrictModel):
     """A position servo for every joint whose name matches ``joints`` (a regular expression)."""
 
-    joints: str
-    kp: float = Field(gt=0, description="stiffness (N·m/rad)")
-    kv: float = Field(ge=0, description="damping (N·m·s/rad)")
-    armature: float = Field(default=0.0, ge=0, description="reflected rotor inertia (kg·m²)")
-    effort: float | None = Field(default=None, gt=0, description="torque limit (N·m); default the URDF's")
-    damping: float = Field(default=0.0, ge=0)
-    frictionloss: float = Field(default=0.0, ge=0)
+    joints: str = Field(min_length=1, max_length=1000, description="a regular expression of joint names")
+    kp: Real = Field(gt=0, description="stiffness (N·m/rad)")
+    kv: Real = Field(ge=0, description="damping (N·m·s/rad)")
+    armature: Real = Field(default=0.0, ge=0, description="reflected rotor inertia (kg·m²)")
+    effort: Real | None = Field(default=None, gt=0, description="torque limit (N·m); default the URDF's")
+    damping: Real = Field(default=0.0, ge=0)
+    frictionloss: Real = Field(default=0.0, ge=0)
 
     @field_validator("joints")
     @classmethod
@@ -121,11 +125,11 @@ class DriveFields(StrictModel):
 class SoleFields(StrictModel):
     """Where poise puts a foot's sole (see :class:`~poise.robot.outfit.SoleBuild`)."""
 
-    ankle_body: str
-    plane_z_m: float = Field(le=0, description="sole plane in the ankle body's frame (m, below: negative)")
-    site_x_m: float = 0.0
-    site_y_m: float = 0.0
-    thickness_m: float = Field(default=0.02, gt=0, le=0.2)
+    ankle_body: Name
+    plane_z_m: Real = Field(le=0, description="sole plane in the ankle body's frame (m, below: negative)")
+    site_x_m: Real = 0.0
+    site_y_m: Real = 0.0
+    thickness_m: Real = Field(default=0.02, gt=0, le=0.2)
 
 
 class SolesFields(StrictModel):
@@ -138,10 +142,10 @@ class SolesFields(StrictModel):
 class StandFields(StrictModel):
     """The keyframe to solve (see :class:`~poise.robot.stand.StandBuild`)."""
 
-    com_height_m: float = Field(gt=0, le=3)
-    posture: dict[str, float] = Field(default_factory=dict)
-    guess: dict[str, float] = Field(default_factory=dict)
-    com_x_m: float | None = None
+    com_height_m: Real = Field(gt=0, le=3)
+    posture: dict[Name, Real] = Field(default_factory=dict)
+    guess: dict[Name, Real] = Field(default_factory=dict)
+    com_x_m: Real | None = None
 
 
 class BuildFields(StrictModel):
@@ -149,11 +153,11 @@ class BuildFields(StrictModel):
 
     drives: list[DriveFields] = Field(min_length=1)
     soles: SolesFields
-    imu_pos_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    push_sites: dict[str, tuple[float, float, float]] = Field(default_factory=dict)
+    imu_pos_m: tuple[Real, Real, Real] = (0.0, 0.0, 0.0)
+    push_sites: dict[Name, tuple[Real, Real, Real]] = Field(default_factory=dict)
     stand: StandFields
     collision_meshes: Literal["box", "keep", "drop"] = "box"
-    timestep_s: float = Field(default=0.001, gt=0, le=0.005)
+    timestep_s: Real = Field(default=0.001, gt=0, le=0.005)
 
     def outfit(self) -> Outfit:
         """The Outfit these fields describe."""
@@ -183,22 +187,22 @@ class LimitsFields(StrictModel):
 class RobotFile(StrictModel):
     """A robot spec file."""
 
-    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
-    model: str = Field(min_length=1, description="MJCF (.xml) or URDF (.urdf), relative to the spec file")
-    meshdir: str | None = Field(default=None, description="URDF: where relative mesh paths start (default: its folder)")
-    packages: dict[str, str] = Field(default_factory=dict,
-                                     description="URDF: package name → folder, for package:// mesh paths")
-    keyframe: str = "stand"
-    pelvis_body: str
-    torso_body: str
+    name: Name = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    model: PathText = Field(description="MJCF (.xml) or URDF (.urdf), relative to the spec file")
+    meshdir: PathText | None = Field(default=None, description="URDF: where relative mesh paths start (default: its folder)")
+    packages: dict[Name, PathText] = Field(default_factory=dict,
+                                        description="URDF: package name → folder, for package:// mesh paths")
+    keyframe: Name = "stand"
+    pelvis_body: Name
+    torso_body: Name
     imu: ImuFields
     feet: FeetFields
-    waist_joints: list[str] = Field(default_factory=list)
-    leg_root_bodies: tuple[str, str]
-    upper_mass_kg: float | None = Field(default=None, gt=0, description="default: from the model")
-    lower_mass_kg: float | None = Field(default=None, gt=0, description="default: from the model")
-    push_points: dict[str, PushPointFields] = Field(default_factory=dict)
-    default_push_point: str
+    waist_joints: list[Name] = Field(default_factory=list)
+    leg_root_bodies: tuple[Name, Name]
+    upper_mass_kg: Real | None = Field(default=None, gt=0, description="default: from the model")
+    lower_mass_kg: Real | None = Field(default=None, gt=0, description="default: from the model")
+    push_points: dict[Name, PushPointFields] = Field(default_factory=dict)
+    default_push_point: Name
     build: BuildFields | None = None
     limits: LimitsFields = Field(default_factory=LimitsFields)
 
@@ -208,19 +212,12 @@ class RobotFile(StrictModel):
             raise ValueError("build is required for a URDF model (a URDF has no servos, sensors, floor or keyframe)")
         return self
 
-
-def _one_line(error: ValidationError, source: str) -> ConfigError:
-    """Every validation problem, ``source: field.path: message (got value); …``."""
-    parts = []
-    for problem in error.errors():
-        where = ".".join(str(p) for p in problem["loc"]) or "(top level)"
-        message = problem["msg"].removeprefix("Value error, ")
-        if problem["type"] == "extra_forbidden":
-            message = "unknown field"
-        got = problem.get("input")
-        got_text = "" if problem["type"] == "missing" or isinstance(got, dict) else f" (got {got!r})"
-        parts.append(f"{where}: {message}{got_text}")
-    return ConfigError(f"{source}: " + "; ".join(parts))
+    @field_validator("model")
+    @classmethod
+    def _model_format(cls, model: str) -> str:
+        if Path(model).suffix.lower() not in MODEL_SUFFIXES:  # MuJoCo guesses a format from the suffix, on stderr
+            raise ValueError("must name an MJCF (.xml) or a URDF (.urdf) file")
+        return model
 
 
 def resolve_model_path(model: str, base: Path) -> Path:
@@ -283,13 +280,17 @@ def load_robot_spec(path: Path | str) -> RobotSpec:
     """
     path = Path(path)
     try:
-        fields = RobotFile.model_validate(load_yaml(path))
+        fields = RobotFile.model_validate(load_yaml(path, "robot spec fields"))
     except ValidationError as error:
-        raise _one_line(error, str(path)) from None
+        raise one_line_error(error, clip(str(path), 200), RobotFile, every=True) from None
     base = path.resolve().parent
     model_path = resolve_model_path(fields.model, base).resolve()
-    if not model_path.is_file():
-        raise ConfigError(f"{path}: model: no such file {model_path}")
+    try:
+        found = model_path.is_file()
+    except OSError:  # a name the system refuses (too long)
+        found = False
+    if not found:
+        raise ConfigError(f"{clip(str(path), 200)}: model: no such file {clip(str(model_path), 200)}")
     is_urdf = model_path.suffix.lower() == ".urdf"
 
     robot = RobotSpec(

@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from poise.config import Scenario, as_scenario
+from poise.epsac.validation import as_float_array
 from poise.errors import ConfigError
 from poise.experiments.metrics import compute_metrics, contact_onset_s
 from poise.geometry import signed_distance
@@ -268,7 +269,7 @@ class Simulator:
         """Send ``targets`` to the actuators through the last guard: the servos' targets now (series-elastic;
         returns []), or the stiff motors' constraint targets, one per physics step of the period (returned)."""
         sc, nu = self.scenario, self.sim_robot.model.nu
-        positions = np.asarray(targets.positions_rad, dtype=float)
+        positions = as_float_array("joint targets (JointTargets.positions_rad)", targets.positions_rad)
         rows = positions.shape[0] if positions.ndim == 2 else 0
         allowed = (1,) if self._stiff is None else (1, sc.substeps)
         if positions.ndim != 2 or positions.shape[1] != nu or rows not in allowed:
@@ -277,7 +278,11 @@ class Simulator:
         if self._stiff is None:
             self.data.ctrl[:] = self._guard(positions[0])
             return []
-        velocities = np.zeros_like(positions) if targets.velocities_rad_s is None else targets.velocities_rad_s
+        velocities = np.zeros_like(positions) if targets.velocities_rad_s is None else as_float_array(
+            "joint target velocities (JointTargets.velocities_rad_s)", targets.velocities_rad_s)
+        if velocities.shape != positions.shape:
+            raise ValueError(f"joint target velocities (JointTargets.velocities_rad_s) must have the positions' shape"
+                             f" {positions.shape}, or be None; got shape {velocities.shape}")
         positions = np.broadcast_to(positions, (sc.substeps, nu))
         velocities = np.broadcast_to(velocities, (sc.substeps, nu))
         return [self._guard(c) for c in self._stiff.constraint_targets(positions, velocities)]

@@ -14,7 +14,7 @@ import threading
 from collections.abc import Sequence
 from pathlib import Path
 
-from poise.argument_parser import EXIT_USAGE, OneLineParser
+from poise.argument_parser import OneLineParser, usage_error
 from poise.errors import PoiseError
 from poise.experiments.sweep.plan import load_sweep
 from poise.experiments.sweep.runner import run_sweep
@@ -92,8 +92,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.handler(args))
     except PoiseError as error:
-        sys.stderr.write(f"poise: error: {error}\n")
-        return EXIT_USAGE
+        return usage_error(error)
     except KeyboardInterrupt:
         sys.stderr.write("poise: interrupted (finished runs are recorded; --resume continues)\n")
         return 130

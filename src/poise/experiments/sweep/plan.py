@@ -311,4 +311,4 @@ def sweep_file(name_or_path: str | Path) -> Path:
 def load_sweep(name_or_path: str | Path) -> SweepPlan:
     """Read, expand and validate a sweep file (a path or a shipped sweep's name)."""
     path = sweep_file(name_or_path)
-    return plan_sweep(load_yaml(path), str(path))
+    return plan_sweep(load_yaml(path, "sweep keys and scenario fields"), str(path))
