@@ -99,14 +99,15 @@ def test_the_ik_solution_carries_the_motion_it_commands() -> None:
 
 
 def test_the_stabilizers_and_the_epsac_core_import_without_mujoco() -> None:
-    """control/, epsac/, models/ and the data types need no MuJoCo: import them with MuJoCo made unavailable."""
+    """control/, epsac/, models/ and the data types need no MuJoCo: import them with MuJoCo made unavailable
+    (the whole-body planners too: the pipeline binds their rollouts on the controller's model)."""
     code = ("import sys; sys.modules['mujoco'] = None\n"
             "import poise, poise.types, poise.rotations, poise.physics, poise.epsac, poise.models, poise.control\n"
             "from poise.control.registry import CONTROLLERS\n"
             "print(len(CONTROLLERS), 'mujoco' in sys.modules and sys.modules['mujoco'] is not None)\n")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
-    assert result.stdout.split() == ["8", "False"]
+    assert result.stdout.split() == ["10", "False"]
 
 
 def test_poise_exports_the_user_api() -> None:
@@ -149,7 +150,7 @@ def test_a_registered_stabilizer_runs_by_name_with_its_metrics() -> None:
         assert not outcome.metrics["fell"] and outcome.metrics["com_dev_max_m"] > 0.0
         with pytest.raises(poise.ConfigError, match="taken by HoldStill"):
             poise.register_controller(type("Other", (HoldStill,), {}))
-        with pytest.raises(poise.ConfigError, match="not a Stabilizer subclass"):
+        with pytest.raises(poise.ConfigError, match="not a Stabilizer or WholeBodyPlanner subclass"):
             poise.register_controller(int)  # type: ignore[arg-type]
     finally:
         CONTROLLERS.pop("test-hold-still", None)

@@ -18,12 +18,11 @@ import pytest
 import yaml
 
 from poise.config import Scenario
+from poise.experiments.metrics import TIMING_METRICS
 from poise.experiments.columns import scenario_from_row
 from poise.experiments.sweep import DB_NAME, load_sweep, main, plan_sweep, run_sweep
 from poise.experiments.sweep.figures import study_figures
 
-#: Metrics that measure the computer, not the robot: they differ between two runs of one scenario.
-TIMING = {"controller_time_median_us", "tick_time_median_us", "real_time_factor"}
 SWEEP_CLI = [sys.executable, "-m", "poise.experiments.sweep"]
 
 
@@ -117,7 +116,7 @@ def test_row_parameters_reproduce_the_run_with_poise_run(tiny_sweep, tmp_path: P
     assert done.returncode == 0, done.stderr
     metrics = json.loads(done.stdout)
     for name, value in metrics.items():
-        if name not in TIMING and name in row:
+        if name not in TIMING_METRICS and name in row:
             assert row[name] == (int(value) if isinstance(value, bool) else value), name
 
 

@@ -168,7 +168,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
           f"final offset {m['com_final_offset_m'] * 1000:.1f} mm, ZMP margin min {m['zmp_margin_min_m'] * 1000:.1f} mm")
     print(f"  {record['sensor_fault_samples']} faulty sensor samples, {record['target_guard_samples']} guarded joint-target"
           f" periods; {m['qp_infeasible_samples']} infeasible QP samples, tick {m['tick_time_median_us']:.0f} µs median, "
-          f"{m['real_time_factor']:.1f}× real time" + (f"; wrote {out}" if out is not None else ""))
+          f"controller {m['controller_time_max_us'] / 1000:.1f} ms longest, "
+          f"{m['real_time_factor']:.2f}× real time" + (f"; wrote {out}" if out is not None else ""))
     if video is not None:
         print(f"wrote {video}")
     return 0

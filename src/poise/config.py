@@ -209,6 +209,16 @@ class Scenario(StrictModel):
         return self
 
     @model_validator(mode="after")
+    def _controller_drives_these_joints(self) -> "Scenario":
+        from poise.control.registry import CONTROLLERS
+
+        accepted = CONTROLLERS[self.controller].actuations
+        if self.actuation not in accepted:
+            raise FieldProblem("actuation", f"controller {quote(self.controller)} drives {' or '.join(accepted)}"
+                                            f" joints only (got {quote(self.actuation)})")
+        return self
+
+    @model_validator(mode="after")
     def _robust_settings_agree(self) -> "Scenario":
         if self.robust_mode == "nominal" and self.robust_strength is not None:
             raise FieldProblem("robust_strength", "is not used with robust_mode 'nominal' (strength 0 in every loop);"

@@ -2,8 +2,10 @@
 
 ::
 
-    SensorReadings ─► Estimator ─► RobotState ─► Stabilizer ─► BodyReference ─► IK ─► IkSolution ─► JointTargets
-                                               (knows RobotInfo)
+    SensorReadings ─► Estimator ─► RobotState ─┬─► Stabilizer ─► BodyReference ─► IK ─► IkSolution ─┬─► JointTargets
+                                               │   (knows RobotInfo)                                │
+                                               └─► WholeBodyPlanner ─► JointReference ──────────────┘
+                                                   (rolls its candidate plans out: Trajectories)
 
 A stabilizer, a user's own controller or a program driving a real robot
 deals only in these; none of them needs MuJoCo (this module imports numpy
@@ -107,6 +109,8 @@ class RobotState:
         foot_loads_n: (2,) vertical load on each foot, left then right.
         sole_positions_m: (2, 3) sole-site positions.
         joint_positions_rad, joint_velocities_rad_s: encoders, actuator order.
+        pelvis_velocity_m_s: (3,) the pelvis origin's velocity from the feet's no-slip condition (world).
+        pelvis_angular_velocity_rad_s: (3,) the pelvis's angular velocity in its own frame (the IMU's gyro).
         support_tilt_rad, support_tilt_rate_rad_s: (2,) (pitch, roll) of the
             soles, load-weighted, and their rates: zero while the feet are flat.
             The IK places the body relative to flat feet, so a reference
@@ -131,6 +135,8 @@ class RobotState:
     sole_positions_m: FloatArray
     joint_positions_rad: FloatArray
     joint_velocities_rad_s: FloatArray
+    pelvis_velocity_m_s: FloatArray = field(default_factory=lambda: np.zeros(3))
+    pelvis_angular_velocity_rad_s: FloatArray = field(default_factory=lambda: np.zeros(3))
     support_tilt_rad: FloatArray = field(default_factory=lambda: np.zeros(2))
     support_tilt_rate_rad_s: FloatArray = field(default_factory=lambda: np.zeros(2))
     fault: str | None = None
@@ -164,6 +170,53 @@ class BodyReference:
 
 
 @dataclass(frozen=True, eq=False)
+class JointReference:
+    """What a whole-body planner asks of the joints (actuator order): no IK between it and the actuators.
+
+    Like an :class:`IkSolution`, it is the motion the joints should reach at
+    the end of the control period; the pipeline's actuation stage turns it into
+    servo targets (series-elastic: with the torque the posture needs) or
+    tracking references (stiff), as it does the IK's.
+
+    Attributes:
+        positions_rad: (nu,) joint positions.
+        velocities_rad_s: (nu,) their rates.
+    """
+
+    positions_rad: FloatArray
+    velocities_rad_s: FloatArray
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectories:
+    """What a batch of rollouts did: one row per candidate plan, one column per rollout step.
+
+    Sample ``[s, n]`` is the state after step n of candidate s, at ``(n + 1)·step_s``
+    after the start (world frame of the feet, SI units).
+
+    Attributes:
+        step_s: the rollout step (s).
+        com_m, com_velocity_m_s: (S, N, 3) whole-body CoM and its velocity.
+        torso_z_axis: (S, N, 3) the torso's z axis in the world (unit vector).
+        pelvis_position_m: (S, N, 3) the pelvis origin.
+        sole_positions_m: (S, N, 2, 3) the sole sites, left then right.
+        sole_lift_m: (S, N, 2) the height of each sole's lowest corner above the floor: 0 on the floor,
+            flat or rocking on an edge; more in the air.
+        joint_positions_rad, joint_velocities_rad_s: (S, N, nu) actuated joints, actuator order.
+    """
+
+    step_s: float
+    com_m: FloatArray
+    com_velocity_m_s: FloatArray
+    torso_z_axis: FloatArray
+    pelvis_position_m: FloatArray
+    sole_positions_m: FloatArray
+    sole_lift_m: FloatArray
+    joint_positions_rad: FloatArray
+    joint_velocities_rad_s: FloatArray
+
+
+@dataclass(frozen=True, eq=False)
 class RobotInfo:
     """What a controller knows of the robot (from the controller's model, at rest).
 
@@ -185,6 +238,8 @@ class RobotInfo:
             model says (U_B + L_B)/m ≈ 0.71.
         ts: control period (s).
         joint_torque_limits_nm: each actuated joint's motor torque limit, actuator order (N·m).
+        standing_joint_positions_rad: (nu,) the actuated joints in the standing posture, actuator order.
+        joint_range_rad: (nu, 2) each actuated joint's [low, high] limits, actuator order.
     """
 
     mass_kg: float
@@ -202,6 +257,8 @@ class RobotInfo:
     com_per_pelvis: FloatArray
     ts: float
     joint_torque_limits_nm: FloatArray
+    standing_joint_positions_rad: FloatArray
+    joint_range_rad: FloatArray
 
 
 @dataclass(frozen=True, eq=False)
@@ -235,15 +292,17 @@ class StepReport:
 
     Attributes:
         state: the estimate (``state.fault`` says whether the readings were faulty).
-        reference: the stabilizer's reference (``reference.qp_infeasible``: its QP's status).
-        ik: the IK's solution.
-        estimator_us, controller_us, ik_us: wall time of each stage (µs); ``ik_us``
-            includes turning the solution into joint targets.
+        reference: the stabilizer's reference (``reference.qp_infeasible``: its QP's status), or a whole-body
+            planner's joint reference.
+        ik: the IK's solution (None for a whole-body planner's joint reference: no IK was solved).
+        estimator_us, controller_us, ik_us: wall time of each stage (µs); ``controller_us`` is a planner's
+            planning time; ``ik_us`` includes turning the solution into joint targets (all it holds for a
+            planner).
     """
 
     state: RobotState
-    reference: BodyReference
-    ik: IkSolution
+    reference: BodyReference | JointReference
+    ik: IkSolution | None
     estimator_us: float
     controller_us: float
     ik_us: float

@@ -1,4 +1,4 @@
-"""The Stabilizer interface every balance controller implements.
+"""The Stabilizer interface: the balance controllers that command the body, through the IK.
 
 A stabilizer reads the estimated :class:`~poise.types.RobotState` once per
 control period and returns a :class:`~poise.types.BodyReference` (pelvis
@@ -8,26 +8,27 @@ of MuJoCo: what it may know of the robot is in :class:`~poise.types.RobotInfo`.
 A new stabilizer subclasses :class:`Stabilizer`, names itself, and
 implements ``_start`` and ``_step``; ``poise.register_controller`` makes it
 known to scenarios and the command line (``examples/custom_stabilizer.py``).
+A controller that commands the joints itself, without the IK, is a
+:class:`~poise.control.whole_body.WholeBodyPlanner` instead; both are
+:class:`~poise.control.controller.Controller` s.
 """
 
 from __future__ import annotations
 
 import math
-from abc import ABC, abstractmethod
 from dataclasses import replace
-from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
+from poise.control.controller import Controller
 from poise.control.plan import ReferencePlan
-from poise.epsac import RobustVia
 from poise.types import BodyReference, RobotInfo, RobotState
 
 FloatArray = NDArray[np.float64]
 
 
-class Stabilizer(ABC):
+class Stabilizer(Controller[BodyReference]):
     """A balance controller: RobotState in, BodyReference out, every ``info.ts`` seconds.
 
     Subclasses implement :meth:`_start` and :meth:`_step`. The base class
@@ -38,55 +39,28 @@ class Stabilizer(ABC):
     reference carries that flag (``BodyReference.qp_infeasible``).
     """
 
-    #: The name the command line knows the controller by.
-    name: ClassVar[str]
-
     def __init__(self) -> None:
-        self.info: RobotInfo | None = None
-        self._last: BodyReference | None = None
+        super().__init__()
         self._box: FloatArray | None = None  # the ZMP box, computed once per run
         #: The CoM reference's plan (x, y); a subclass sets its time constant in ``_start``.
         self.com_plan = ReferencePlan(0.0, 0.005, math.inf)
 
-    @classmethod
-    def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "Stabilizer":
-        """A default instance whose EPSAC loops use this SVD-extension strength.
-
-        ``via = "penalty"`` realises the strength as the move penalty that gives
-        each loop the same first move instead (:func:`poise.epsac.matched_weight`).
-        Controllers without EPSAC have nothing to set and return their default.
-        """
-        return cls()
-
     def reset(self, state: RobotState, info: RobotInfo) -> BodyReference:
         """Start from the current state; returns the first reference."""
-        self.info = info
         self.com_plan = ReferencePlan(0.0, info.ts, math.inf)
         self._box = None
-        self._start(state, info)
-        self._last = self._step(state)
-        return self._last
+        return super().reset(state, info)
 
     def step(self, state: RobotState) -> BodyReference:
         """The reference for this control period (the last one again if ``state.fault``)."""
-        if self._last is None:
-            raise RuntimeError(f"{type(self).__name__}.step called before reset")
-        if state.fault is not None:
-            return self._last
-        self._last = self._step(state)
-        return replace(self._last, qp_infeasible=True) if self.qp_infeasible() else self._last
+        reference = super().step(state)
+        if state.fault is None and self.qp_infeasible():
+            return replace(reference, qp_infeasible=True)
+        return reference
 
     def qp_infeasible(self) -> bool:
         """Whether the last step's QP had no solution inside its bounds (False for a stabilizer without one)."""
         return False
-
-    @abstractmethod
-    def _start(self, state: RobotState, info: RobotInfo) -> None:
-        """Initialise from the first state."""
-
-    @abstractmethod
-    def _step(self, state: RobotState) -> BodyReference:
-        """Compute the reference from a good state."""
 
     def zmp_box(self, margin_m: float) -> FloatArray:
         """[[x_min, y_min], [x_max, y_max]] the ZMP may use: the standing support polygon's box less a margin.

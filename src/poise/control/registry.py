@@ -6,15 +6,19 @@ from poise.errors import ConfigError, UnknownNameError, quote
 from poise.control.attitude import AttitudeController
 from poise.control.base import Stabilizer
 from poise.control.compliant import CompliantStabilizer
+from poise.control.controller import Controller
 from poise.control.dcm import DcmStabilizer
 from poise.control.integrated import Integrated, IntegratedNoCompensation
 from poise.control.lqr import LqrStabilizer
+from poise.control.mppi import Mppi
 from poise.control.open_loop import OpenLoop
+from poise.control.predictive_sampling import PredictiveSampling
+from poise.control.whole_body import WholeBodyPlanner
 from poise.control.zmp import ZmpController
 
-CONTROLLERS: dict[str, type[Stabilizer]] = {cls.name: cls for cls in (
+CONTROLLERS: dict[str, type[Controller]] = {cls.name: cls for cls in (
     OpenLoop, ZmpController, AttitudeController, Integrated, IntegratedNoCompensation,
-    CompliantStabilizer, DcmStabilizer, LqrStabilizer,
+    CompliantStabilizer, DcmStabilizer, LqrStabilizer, PredictiveSampling, Mppi,
 )}
 
 
@@ -25,8 +29,9 @@ class UnknownController(UnknownNameError):
         super().__init__("controller", "controller", name, CONTROLLERS)
 
 
-def register_controller(cls: type[Stabilizer]) -> type[Stabilizer]:
-    """Make a stabilizer class known by its ``name`` to scenarios, :func:`make_controller` and ``poise run``.
+def register_controller(cls: type[Controller]) -> type[Controller]:
+    """Make a stabilizer or whole-body planner class known by its ``name`` to scenarios, :func:`make_controller`
+    and ``poise run``.
 
     Usable as a class decorator. A name already taken by another class is
     refused (:class:`~poise.errors.ConfigError`); registering the same class
@@ -34,10 +39,11 @@ def register_controller(cls: type[Stabilizer]) -> type[Stabilizer]:
     workers know the class if they import the module that registers it.
 
     Raises:
-        ConfigError: ``cls`` is no :class:`Stabilizer` subclass, has no ``name``, or the name is taken.
+        ConfigError: ``cls`` is no :class:`Stabilizer` or :class:`WholeBodyPlanner` subclass, has no ``name``,
+            or the name is taken.
     """
-    if not (isinstance(cls, type) and issubclass(cls, Stabilizer)):
-        raise ConfigError(f"register_controller: {quote(cls)} is not a Stabilizer subclass")
+    if not (isinstance(cls, type) and issubclass(cls, (Stabilizer, WholeBodyPlanner))):
+        raise ConfigError(f"register_controller: {quote(cls)} is not a Stabilizer or WholeBodyPlanner subclass")
     name = getattr(cls, "name", None)
     if not isinstance(name, str) or not name or name != name.strip() or "," in name:
         raise ConfigError(f"register_controller: {cls.__name__}.name must be a non-empty name without commas or"
@@ -53,8 +59,8 @@ def register_controller(cls: type[Stabilizer]) -> type[Stabilizer]:
 ROBUST_MODES = ("robust", "nominal", "matched")
 
 
-def make_controller(name: str, robust_strength: float | None = None, robust_mode: str | None = None) -> Stabilizer:
-    """A new stabilizer of the named kind with its default parameters.
+def make_controller(name: str, robust_strength: float | None = None, robust_mode: str | None = None) -> Controller:
+    """A new controller of the named kind with its default parameters.
 
     Args:
         name: a registered name.

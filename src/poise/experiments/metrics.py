@@ -15,6 +15,9 @@ margin, which DESIGN.md defines on the measured ZMP.
   while the floor bore the robot, over its motor's limit (stiff joints are
   constraints that can exceed it: a ratio above 1 is a motion the robot's
   motors could not make).
+- ``controller_time_median_us``, ``controller_time_max_us``: the controller
+  stage's wall time per control period, its median and its longest (a
+  planner that plans every few periods: its planning time).
 """
 
 from __future__ import annotations
@@ -26,6 +29,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
+
+#: The metrics of wall-clock time: the only ones two runs of the same scenario may differ in.
+TIMING_METRICS = frozenset({"controller_time_median_us", "controller_time_max_us", "tick_time_median_us",
+                            "real_time_factor"})
 
 #: Settling band: the larger of this fraction of the peak deviation …
 SETTLING_FRACTION = 0.05
@@ -133,6 +140,7 @@ def compute_metrics(
         "qp_infeasible_samples": int(infeasible_samples),
         "joint_torque_peak_ratio": _torque_peak_ratio(log, torque_limits_nm),
         "controller_time_median_us": float(np.median(ticks)) if ticks.size else math.nan,
+        "controller_time_max_us": float(np.max(ticks)) if ticks.size else math.nan,
         "tick_time_median_us": float(np.median(log["estimator_us"] + log["controller_us"] + log["ik_us"]))
         if ticks.size else math.nan,
         "real_time_factor": simulated / wall_time_s if wall_time_s > 0 else math.inf,

@@ -23,6 +23,7 @@ from poise.validation import load_yaml
 from poise.control.registry import CONTROLLERS
 from poise.experiments.capacity import CapacitySettings, capacity_map
 from poise.experiments.figures import figure_files
+from poise.experiments.metrics import TIMING_METRICS
 from poise.experiments.paper import FIGURES, OFFSET_THRESHOLD_M, PAPER_NUMBERS, STIFF_SUFFIX, PaperNumber
 from poise.experiments.report import write_report
 from poise.experiments.run import json_ready
@@ -190,10 +191,9 @@ def comparison_tally(rows: list[dict[str, object]]) -> dict[str, dict[str, int]]
 
 def results_document(reproduction: Reproduction, quick: bool) -> dict[str, object]:
     """``results.json``: the comparison and every run's metrics (timings left out: they vary)."""
-    timing = {"controller_time_median_us", "tick_time_median_us", "real_time_factor"}
     runs = []
     for (figure, controller), outcome in sorted(reproduction.outcomes.items()):
-        metrics = {k: v for k, v in outcome.metrics.items() if k not in timing}
+        metrics = {k: v for k, v in outcome.metrics.items() if k not in TIMING_METRICS}
         runs.append({"figure": figure, "controller": controller, "scenario": outcome.result.scenario.name,
                      "actuation": outcome.result.scenario.actuation,
                      "fall_reason": outcome.result.fall_reason, "metrics": metrics})

@@ -192,6 +192,8 @@ class Estimator:
             sole_positions_m=soles0 + base,
             joint_positions_rad=readings.joint_positions_rad.copy(),
             joint_velocities_rad_s=readings.joint_velocities_rad_s.copy(),
+            pelvis_velocity_m_s=base_velocity,
+            pelvis_angular_velocity_rad_s=readings.imu_gyro_rad_s.copy(),
             support_tilt_rad=np.array(tilt),
             support_tilt_rate_rad_s=np.array(tilt_rate),
         )

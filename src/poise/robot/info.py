@@ -88,4 +88,6 @@ def robot_info(robot: RobotModel, ts: float) -> RobotInfo:
         com_per_pelvis=com_per_pelvis(robot),
         ts=ts,
         joint_torque_limits_nm=robot.joint_torque_limits_nm,
+        standing_joint_positions_rad=robot.stand_qpos[robot.joint_qpos].copy(),
+        joint_range_rad=robot.joint_range.copy(),
     )

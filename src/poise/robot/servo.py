@@ -88,7 +88,13 @@ class ServoCommand:
         """Servo targets (rad) under which the joints carry the motion's torques."""
         torques = self.joint_torques(qpos, qvel, qacc)
         joint_velocity = 0.0 if qvel is None else qvel[self._joint_dof]
-        return qpos[self._joint_qpos] + (torques + self.kv * joint_velocity) / self.kp
+        return self.command(qpos[self._joint_qpos], joint_velocity, torques)
+
+    def command(self, positions_rad: FloatArray, velocities_rad_s: FloatArray | float,
+                torques_nm: FloatArray) -> FloatArray:
+        """target = q + (τ + k_v q̇)/k_p (rad) for joint positions, rates and torques; any leading shape
+        (the joints last, actuator order)."""
+        return positions_rad + (torques_nm + self.kv * velocities_rad_s) / self.kp
 
 
 def tracking_schedule(robot: RobotModel, qpos: FloatArray, qvel: FloatArray, qacc: FloatArray, period_s: float,

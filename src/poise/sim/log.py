@@ -28,9 +28,9 @@ CHANNELS: dict[str, tuple[tuple[int | str | None, ...], str]] = {
     "torso_pitch_rate_est_rad_s": ((), "torso pitch rate, estimated (rad/s)"),
     "support_tilt_est_rad": ((2,), "soles' (pitch, roll) from the IMU and the leg encoders: the feet rocking (rad)"),
     "torso_roll_rate_est_rad_s": ((), "torso roll rate, estimated (rad/s)"),
-    "pelvis_ref_m": ((3,), "pelvis position reference (m)"),
-    "torso_pitch_ref_rad": ((), "torso pitch reference (rad)"),
-    "torso_roll_ref_rad": ((), "torso roll reference (rad)"),
+    "pelvis_ref_m": ((3,), "pelvis position reference (m; NaN for a whole-body planner: no body reference)"),
+    "torso_pitch_ref_rad": ((), "torso pitch reference (rad; NaN for a whole-body planner)"),
+    "torso_roll_ref_rad": ((), "torso roll reference (rad; NaN for a whole-body planner)"),
     "joint_positions_rad": ((None,), "joint encoders (rad), actuator order"),
     "joint_targets_rad": ((None,), "joint targets as they reach the joints, after the last guard (rad):"
                                    " series-elastic, the IK solution plus the commanded motion's torques over k_p;"
@@ -42,10 +42,10 @@ CHANNELS: dict[str, tuple[tuple[int | str | None, ...], str]] = {
     "ball_momentum_ns": ((3,), "ball linear momentum (N s)"),
     "contact_force_z_n": ((), "total vertical floor force on the robot (N)"),
     "foot_loads_n": ((2,), "vertical load on each foot from its F/T sensor, left, right (N)"),
-    "ik_error_m": ((), "largest foot position residual of the IK (m)"),
+    "ik_error_m": ((), "largest foot position residual of the IK (m; NaN for a whole-body planner: no IK)"),
     "estimator_us": ((), "estimator time (µs)"),
-    "controller_us": ((), "stabilizer time (µs)"),
-    "ik_us": ((), "inverse kinematics and servo command time (µs)"),
+    "controller_us": ((), "stabilizer time, or a whole-body planner's planning time (µs)"),
+    "ik_us": ((), "inverse kinematics and servo command time (µs; the servo command alone for a planner)"),
     "sensor_fault": ((), "readings flagged faulty this sample (0/1)"),
     "qp_infeasible": ((), "the stabilizer's QP was infeasible this sample (0/1)"),
     "target_guarded": ((), "the last guard changed a joint target this period: non-finite, out of range"

@@ -53,7 +53,7 @@ from poise.sim.log import CHANNELS, RunLog
 from poise.sim.mismatch import apply_mismatch
 from poise.sim.sensor_model import SensorModel
 from poise.sim.truth import TrueState, TruthProbe
-from poise.types import JointTargets, RobotInfo, RobotSetup, SensorReadings, StepReport
+from poise.types import BodyReference, JointTargets, RobotInfo, RobotSetup, SensorReadings, StepReport
 
 FloatArray = NDArray[np.float64]
 
@@ -327,8 +327,10 @@ class Simulator:
 
 
 def _report_channels(report: StepReport) -> dict[str, object]:
-    """The log's channels of what the controller estimated and commanded."""
+    """The log's channels of what the controller estimated and commanded (NaN for the body reference and the
+    IK of a whole-body planner, which makes neither)."""
     state, reference = report.state, report.reference
+    body = isinstance(reference, BodyReference)
     return {
         "com_est_m": state.com_m,
         "com_velocity_est_m_s": state.com_velocity_m_s,
@@ -340,17 +342,17 @@ def _report_channels(report: StepReport) -> dict[str, object]:
         "torso_pitch_rate_est_rad_s": state.torso_pitch_rate_rad_s,
         "torso_roll_rate_est_rad_s": state.torso_roll_rate_rad_s,
         "support_tilt_est_rad": state.support_tilt_rad,
-        "pelvis_ref_m": reference.pelvis_position_m,
-        "torso_pitch_ref_rad": reference.torso_pitch_rad,
-        "torso_roll_ref_rad": reference.torso_roll_rad,
+        "pelvis_ref_m": reference.pelvis_position_m if body else np.nan,
+        "torso_pitch_ref_rad": reference.torso_pitch_rad if body else np.nan,
+        "torso_roll_ref_rad": reference.torso_roll_rad if body else np.nan,
         "joint_positions_rad": state.joint_positions_rad,
         "foot_loads_n": state.foot_loads_n,
-        "ik_error_m": report.ik.position_error_m,
+        "ik_error_m": report.ik.position_error_m if report.ik is not None else np.nan,
         "estimator_us": report.estimator_us,
         "controller_us": report.controller_us,
         "ik_us": report.ik_us,
         "sensor_fault": float(state.fault is not None),
-        "qp_infeasible": float(reference.qp_infeasible),
+        "qp_infeasible": float(body and reference.qp_infeasible),
     }
 
 

@@ -32,7 +32,8 @@ DB_NAME = "results.sqlite"
 METRIC_COLUMNS = {
     "fell": "INTEGER", "torso_pitch_max_deg": "REAL", "torso_roll_max_deg": "REAL", "com_dev_max_m": "REAL",
     "com_settling_time_s": "REAL", "com_final_offset_m": "REAL", "zmp_margin_min_m": "REAL",
-    "qp_infeasible_samples": "INTEGER", "controller_time_median_us": "REAL", "tick_time_median_us": "REAL",
+    "qp_infeasible_samples": "INTEGER", "controller_time_median_us": "REAL",
+    "controller_time_max_us": "REAL", "tick_time_median_us": "REAL",
     "real_time_factor": "REAL", "fall_time_s": "REAL", "fall_reason": "TEXT", "sensor_fault_samples": "INTEGER",
 }
 _HEAD_COLUMNS = {"run_id": "TEXT PRIMARY KEY", "run_index": "INTEGER", "status": "TEXT NOT NULL", "error": "TEXT"}
