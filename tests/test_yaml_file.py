@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -86,13 +89,21 @@ def test_duplicate_keys_are_refused_naming_the_key(tmp_path: Path, content: str,
     assert f"key {key} is given twice" in message and f"line {line}" in message
 
 
-def test_oversized_files_and_devices_are_refused_after_reading_the_limit(tmp_path: Path) -> None:
-    """A file over the limit is refused; /dev/zero is read no further than the limit."""
+def test_oversized_files_are_refused_after_reading_the_limit(tmp_path: Path) -> None:
+    """A file over the limit is refused."""
     assert "larger than" in _refusal(tmp_path, "#" + "x" * MAX_BYTES + "\nname: a\n")
-    started = time.perf_counter()
-    with pytest.raises(ConfigError, match="larger than"):
-        read_yaml("/dev/zero")
-    assert time.perf_counter() - started < 2.0
+
+
+def test_devices_and_pipes_are_refused_without_reading_them(tmp_path: Path) -> None:
+    """/dev/zero (endless) and a FIFO nobody writes to (opening it blocks) are refused before they are opened:
+    in a child process, so that a regression fails on its timeout instead of hanging the suite."""
+    fifo = tmp_path / "scenario.yaml"
+    os.mkfifo(fifo)
+    for path in ("/dev/zero", str(fifo)):
+        code = ("from poise.errors import ConfigError\nfrom poise.yaml_file import read_yaml\n"
+                f"try:\n    read_yaml({path!r})\nexcept ConfigError as error:\n    print(error)\n")
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+        assert "not a regular file" in done.stdout, (path, done.stdout, done.stderr)
 
 
 def test_long_values_are_never_echoed_in_full(tmp_path: Path) -> None:

@@ -120,7 +120,11 @@ def _decode(data: bytes, source: str) -> str:
 
 
 def _read_bytes(path: Path, source: str) -> bytes:
+    """The file's bytes, at most :data:`MAX_BYTES` of them; a FIFO or a device (which could block or never
+    end) is refused before it is opened."""
     try:
+        if path.exists() and not path.is_dir() and not path.is_file():
+            raise ConfigError(f"{source}: not a regular file (a pipe or a device); give a YAML file")
         with path.open("rb") as file:
             data = file.read(MAX_BYTES + 1)
     except OSError as error:
