@@ -196,6 +196,33 @@ def test_set_bounds_stand_until_replaced_and_equal_per_sample_bounds(cart_table:
     assert not np.isfinite(standing.y_min).any()  # a refused set leaves the bounds as they were
 
 
+def test_a_constrained_step_after_set_bounds_solves_the_new_bounds_qp(cart_table: LinearModel) -> None:
+    """After constrained samples under one set of bounds, set_bounds to another: the next constrained step equals a
+    fresh controller's built with the new bounds (nothing of the old bounds or of an earlier sample's QP data stays
+    in the solver's arrays), and a step's moves are not changed by the steps after it."""
+    old = dict(u_min=-5.0, u_max=5.0, y_min=-0.1, y_max=0.1)
+    new = dict(u_min=-1.0, u_max=2.0, y_min=np.linspace(-0.08, -0.03, 21), y_max=0.06)
+    changed = Epsac(cart_table, n1=0, n2=20, nu=3, robust=True, **old)
+    x, target = np.array([0.0, 0.3]), 0.15  # a ZMP set point beyond both upper bounds: every sample leans on one
+    for _ in range(5):
+        u = changed.step(float(x[0] + cart_table.d * changed.u_last), target, state=x)
+        assert changed.last.status is QpStatus.CONSTRAINED
+        x = cart_table.a @ x + cart_table.b * u
+    earlier = changed.last.du
+    kept = earlier.copy()
+    changed.set_bounds(**new)
+    fresh = Epsac(cart_table, n1=0, n2=20, nu=3, robust=True, **new)
+    fresh.reset(u=changed.u_last)
+    y = float(x[0] + cart_table.d * changed.u_last)  # the model's own output: no mismatch, either history is zero
+    u_changed, u_fresh = changed.step(y, target, state=x), fresh.step(y, target, state=x)
+    assert changed.last.status is fresh.last.status is QpStatus.CONSTRAINED
+    np.testing.assert_allclose(changed.last.du, fresh.last.du, rtol=1e-9, atol=1e-12)
+    assert u_changed == pytest.approx(u_fresh, rel=1e-9, abs=1e-12)
+    assert np.all(changed.last.y_model <= 0.06 + 1e-9) and np.all(changed.last.y_model >= new["y_min"] - 1e-9)
+    assert -1.0 <= u_changed <= 2.0
+    np.testing.assert_array_equal(earlier, kept)
+
+
 def test_lowpass_disturbance_model_runs(double_integrator: LinearModel) -> None:
     """The paper's 5 Hz attitude filter closes the loop with no offset."""
     mpc = Epsac(double_integrator, n1=1, n2=20, nu=3, alpha=0.9, robust=True,

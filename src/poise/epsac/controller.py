@@ -15,6 +15,11 @@ Each sample t the controller
 Steps 1–4 are linear in the sample's data until a bound is active: they are
 folded into matrices once, when the controller is built
 (:mod:`poise.epsac.linear_maps`), and a sample is a few products with them.
+On arrays this small a NumPy call's overhead (0.3–1 µs) is the whole cost,
+so a step makes few: ``ndarray.dot`` rather than ``@`` (the same BLAS call,
+the same bits, half the overhead), ``np.count_nonzero`` of a comparison
+rather than ``any``/``all`` (no Python-level reduction wrapper), and z is
+built from a list.
 
 The internal model is an independent (parallel) model driven by the applied
 inputs. A caller that measures the plant's state can pass it to :meth:`Epsac.step`
@@ -236,7 +241,10 @@ class Epsac:
         # hold on the nominal prediction Ȳ + G·U; the robust G_c shapes the cost.
         # (With G_c in the bounds too, the cart-table demo's ZMP left a 0.1 m
         # bound by 3 mm: G_c is a design matrix, not the plant's response.)
-        self._qp = HorizonQP(hessian, self.G)
+        self._qp = HorizonQP(hessian, g_used, self.G)
+        # [u(t−1), …; Ȳ], what the bounded quantities add to the moves: filled in place by a constrained step.
+        self._offset = np.empty(nu + self._rows)
+        self._offset_inputs, self._offset_outputs = self._offset[:nu], self._offset[nu:]
         self._maps = linear_maps(plant, self.disturbance, self.predictor, self.alpha, n2, gain, g_used)
         self.last: EpsacStep | None = None
         self.reset()
@@ -359,14 +367,14 @@ class Epsac:
             x = self._x
         else:
             x = as_shape("state", state, (self.plant.order,))
-            if not np.isfinite(x).all():
+            if not all(map(math.isfinite, x.tolist())):
                 raise ValueError(f"state must be finite (no NaN or inf); got {x!r}")
         d_hat = self._d_hat
         if self._d_gain > 0.0 and state is not None:
             previous = self._x_measured
             if previous is not None:
                 plant = self.plant
-                raw = float(self._b_pinv @ (x - plant.a @ previous - plant.b * self._u))
+                raw = float(self._b_pinv.dot(x - plant.a.dot(previous) - plant.b * self._u))
                 d_hat += self._d_gain * (raw - d_hat)
         bounded, lower, upper = self._bounded, self._lower, self._upper
         if u_min is not None or u_max is not None or y_min is not None or y_max is not None:
@@ -382,30 +390,29 @@ class Epsac:
 
         maps = self._maps
         u_base = self._u
-        z = np.concatenate(((float(y_measured), w_now, u_base), x, self._history, (d_hat,)))
-        du = maps.moves @ z
-        setpoint_term = None
-        if trajectory is not None:
-            setpoint_term = maps.ref_from_w @ trajectory
-            du = du + maps.moves_from_w @ trajectory
+        z = np.array([float(y_measured), w_now, u_base, *x.tolist(), *self._history.tolist(), d_hat])
+        setpoint_term = None if trajectory is None else maps.ref_from_w.dot(trajectory)
         status = QpStatus.UNCONSTRAINED
         if bounded:
-            values = maps.bounded @ z
+            values = maps.bounded.dot(z)
             if trajectory is not None:
-                values = values + maps.bounded_from_w @ trajectory
-            if ((values < lower) | (values > upper)).any():
-                y_base = maps.y_base @ z
-                error = maps.reference @ z - y_base
+                values = values + maps.bounded_from_w.dot(trajectory)
+            if np.count_nonzero(values < lower) or np.count_nonzero(values > upper):
+                y_base = maps.y_base.dot(z, out=self._offset_outputs)
+                self._offset_inputs.fill(u_base)
+                error = maps.reference.dot(z) - y_base
                 if setpoint_term is not None:
                     error = error + setpoint_term
-                offset = np.concatenate((np.full(self.nu, u_base), y_base))
-                solution = self._qp.solve(-(maps.g_used.T @ error), upper - offset, lower - offset)
-                du, status = solution.moves, solution.status
+                du, status = self._qp.solve(error, lower, upper, self._offset)
+        if status is QpStatus.UNCONSTRAINED:
+            du = maps.moves.dot(z)
+            if trajectory is not None:
+                du = du + maps.moves_from_w.dot(trajectory)
 
         u_now = u_base + float(du[0])
         plant = self.plant
-        self._history = maps.history @ z
-        self._x = plant.a @ x + plant.b * (u_now + d_hat)
+        self._history = maps.history.dot(z)
+        self._x = plant.a.dot(x) + plant.b * (u_now + d_hat)
         self._d_hat = d_hat
         if state is not None:
             self._x_measured = x.copy()
