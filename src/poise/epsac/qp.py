@@ -17,11 +17,11 @@ one with the output bounds soft, used when the hard problem is infeasible
 keeps the input bounds and minimises the output-bound violation, which
 saturates the input in the direction that helps most.
 
-Only the bounds move between samples, with the base: the output rows' by Ȳ,
-the inputs' by u(t−1), so they cannot be set up once per set of bounds. A
-sample writes f and the shifted bounds into arrays allocated once and hands
+The bounds the solver sees move every sample with the base (the output rows'
+by Ȳ, the inputs' by u(t−1)), so they cannot be set up once per set of
+bounds either. A sample writes f and the shifted bounds into arrays allocated once and hands
 DAQP those same arrays. DAQP's own solve, warm-started from the last active
-set, takes ~0.2 µs at Nu = 3, N2 = 20 and its Python interface ~3 µs; the
+set, takes ~0.2 µs at Nu = 3, N2 = 20 and its Python interface ~4 µs; the
 rest is NumPy calls on small arrays (0.3–1 µs each), so their number is what
 this module keeps low.
 
