@@ -311,7 +311,9 @@ def test_unreachable_schedulers_fail_fast_on_one_line(tmp_path: Path, capsys: py
 
 def test_ctrl_c_prints_one_line_and_no_worker_tracebacks(tmp_path: Path) -> None:
     """SIGINT to the whole process group (a terminal's Ctrl-C) mid-sweep: `poise: interrupted` and nothing else."""
-    sweep = _seed_sweep(tmp_path / "seeds.yaml", seeds=16)
+    # 200 runs (~40 s of work on 2 workers): on a loaded machine 16 could all finish between the first
+    # row and the signal, which then reached a sweep already shutting down (exit 0)
+    sweep = _seed_sweep(tmp_path / "seeds.yaml", seeds=200)
     out = tmp_path / "out"
     process = subprocess.Popen([sys.executable, "-m", "poise.cli", "sweep", str(sweep), "--out", str(out),
                                 "--workers", "2"], start_new_session=True, stdout=subprocess.PIPE,
@@ -331,7 +333,7 @@ def test_ctrl_c_prints_one_line_and_no_worker_tracebacks(tmp_path: Path) -> None
     lines = err.splitlines()
     assert process.returncode == 130
     assert lines[-1] == "poise: interrupted" and "Traceback" not in err
-    assert len(lines) == 2 and lines[0].startswith("sweep 'seeds': 16 runs"), err  # the start line, then the one line
+    assert len(lines) == 2 and lines[0].startswith("sweep 'seeds': 200 runs"), err  # the start line, then the one line
 
 
 def test_concurrent_resumes_never_run_a_run_twice(tmp_path: Path) -> None:
