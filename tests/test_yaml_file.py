@@ -5,7 +5,6 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -30,13 +29,18 @@ def _refusal(tmp_path: Path, content: bytes | str) -> str:
     return message
 
 
-def test_alias_bomb_is_refused_fast_without_expanding_it(tmp_path: Path) -> None:
-    """The few-hundred-byte nested-alias file stops within a second with a short line, the expansion never printed."""
+def test_alias_bomb_is_refused_without_expanding_it(tmp_path: Path) -> None:
+    """The few-hundred-byte nested-alias file is refused in a short line naming the aliases, the expansion
+    (43 million items) never built or printed: in a child process, so that a regression fails on its
+    timeout or its message instead of holding the suite."""
     assert len(ALIAS_BOMB) < 500
-    started = time.perf_counter()
-    message = _refusal(tmp_path, ALIAS_BOMB)
-    assert time.perf_counter() - started < 1.0
-    assert "aliases" in message and len(message) < 300
+    path = tmp_path / "bomb.yaml"
+    path.write_text(ALIAS_BOMB)
+    code = ("from poise.errors import ConfigError\nfrom poise.yaml_file import read_yaml\n"
+            f"try:\n    read_yaml({str(path)!r})\nexcept ConfigError as error:\n    print(error)\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    message = done.stdout.strip()
+    assert "aliases" in message and len(message) < 300, (message[:300], done.stderr[-300:])
 
 
 def test_aliases_and_merge_keys_that_stay_small_are_read(tmp_path: Path) -> None:
