@@ -138,11 +138,7 @@ class BalancePipeline:
                                                                                      FloatArray]:
         """(qpos, qvel, qacc) of a joint reference: the estimated pelvis pose, the reference's joints and rates."""
         model = self.model
-        qpos = model.stand_qpos.copy()
-        q0 = model.root_qpos
-        qpos[q0 : q0 + 3] = state.pelvis_position_m
-        qpos[q0 + 3 : q0 + 7] = state.pelvis_quat
-        qpos[model.joint_qpos] = reference.positions_rad
+        qpos = model.place(model.stand_qpos.copy(), state.pelvis_position_m, state.pelvis_quat, reference.positions_rad)
         qvel = np.zeros(model.model.nv)
         qvel[model.joint_dof] = reference.velocities_rad_s
         return qpos, qvel, np.zeros(model.model.nv)

@@ -52,7 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.physics import GRAVITY_M_S2
+from poise.physics import capture_point, pendulum_rate
 from poise.types import RobotInfo, RobotState, Trajectories
 
 FloatArray = NDArray[np.float64]
@@ -93,7 +93,7 @@ class StandCost:
         self.weights = weights or StandWeights()
         self.info = info
         self.target = np.asarray(com_target_m, dtype=float)[:2].copy()
-        self.omega = math.sqrt(GRAVITY_M_S2 / info.com_height_m)
+        self.omega = pendulum_rate(info.com_height_m)
         polygon = info.support_polygon_m
         self.support_box = np.array([polygon.min(axis=0), polygon.max(axis=0)])
 
@@ -106,7 +106,7 @@ class StandCost:
             start: the estimate the rollouts started from.
         """
         w, info, traj = self.weights, self.info, self.trajectories_check(trajectories, knots)
-        xi = traj.com_m[..., :2] + traj.com_velocity_m_s[..., :2] / self.omega
+        xi = capture_point(traj.com_m[..., :2], traj.com_velocity_m_s[..., :2], self.omega)
         low, high = self.support_box
         outside = np.maximum(xi - high, 0.0) + np.maximum(low - xi, 0.0)
         z = traj.torso_z_axis

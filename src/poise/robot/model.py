@@ -83,6 +83,17 @@ class RobotModel:
         self.stand_qpos: FloatArray = model.key_qpos[key].copy()
         self.stand_ctrl: FloatArray = model.key_ctrl[key].copy()
 
+    def place(self, qpos: FloatArray, pelvis_position_m: FloatArray, pelvis_quat: FloatArray,
+              joint_positions_rad: FloatArray) -> FloatArray:
+        """Write a configuration into ``qpos`` (this model's layout; other entries left): the pelvis at
+        ``pelvis_position_m`` (m) turned by ``pelvis_quat`` (w, x, y, z), the actuated joints at
+        ``joint_positions_rad`` (actuator order). Returns ``qpos``."""
+        q0 = self.root_qpos
+        qpos[q0 : q0 + 3] = pelvis_position_m
+        qpos[q0 + 3 : q0 + 7] = pelvis_quat
+        qpos[self.joint_qpos] = joint_positions_rad
+        return qpos
+
     @property
     def mass_kg(self) -> float:
         """The robot's total mass (the pelvis subtree), kg."""

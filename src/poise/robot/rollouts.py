@@ -97,7 +97,7 @@ class ModelRollouts:
         self._workers = [mujoco.MjData(self.model) for _ in range(max(threads, 1))]
         self._data = mujoco.MjData(self.model)
         self._start = np.zeros(mujoco.mj_stateSize(self.model, _FULL))
-        self._joint_qpos, self._joint_dof = as_index(robot.joint_qpos), as_index(robot.joint_dof)
+        self._joint_dof = as_index(robot.joint_dof)
         adr, dim = self.model.sensor_adr, self.model.sensor_dim
         self._sensors = {name: slice(int(adr[k]), int(adr[k] + dim[k])) for k, name in enumerate(self.SENSORS)}
 
@@ -127,9 +127,7 @@ class ModelRollouts:
         robot, data = self.robot, self._data
         mujoco.mj_resetData(self.model, data)
         q0, d0 = robot.root_qpos, robot.root_dof
-        data.qpos[q0 : q0 + 3] = state.pelvis_position_m
-        data.qpos[q0 + 3 : q0 + 7] = state.pelvis_quat
-        data.qpos[self._joint_qpos] = state.joint_positions_rad
+        robot.place(data.qpos, state.pelvis_position_m, state.pelvis_quat, state.joint_positions_rad)
         mujoco.mj_kinematics(self.model, data)
         data.qpos[q0 + 2] -= self._lowest_sole_corner_m(data)
         data.qvel[d0 : d0 + 3] = state.pelvis_velocity_m_s
