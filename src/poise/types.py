@@ -96,9 +96,8 @@ class SensorReadings:
         """
         from poise.errors import ConfigError, quote  # numpy alone at import (see the module docstring)
 
-        shapes = {"joint_positions_rad": (joints,), "joint_velocities_rad_s": (joints,), "imu_quat": (4,),
-                  "imu_gyro_rad_s": (3,), "imu_acc_m_s2": (3,), "foot_forces_n": (2, 3), "foot_torques_nm": (2, 3)}
-        for name, shape in shapes.items():
+        shapes = ((joints,), (joints,), (4,), (3,), (3,), (2, 3), (2, 3))  # in ARRAYS order
+        for name, shape in zip(self.ARRAYS, shapes, strict=True):
             value = getattr(self, name)
             array = np.asarray(value) if isinstance(value, (np.ndarray, list, tuple)) else None
             if array is None or array.dtype.kind not in "fiu":
