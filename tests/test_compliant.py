@@ -12,7 +12,7 @@ import pytest
 from poise.config import build_scenario
 from poise.physics import GRAVITY_M_S2
 from poise.types import RobotInfo, RobotState
-from poise.control.compliant import CompliantParams, CompliantStabilizer
+from poise.control.compliant import CompliantParams, CompliantStabilizer, held_force_share, standing_load_factor
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
 from poise.loop import run
@@ -182,3 +182,34 @@ def test_stays_up_under_the_paper_push_at_the_pelvis() -> None:
     after = log["time_s"] >= 1.5
     assert shift[after].max() > 0.003  # the ZMP ran forward, the hip followed it
     assert np.all(log["pelvis_ref_m"][:, 2] == log["pelvis_ref_m"][0, 2])  # no vertical admittance
+
+
+def test_standing_load_factor_is_the_load_filters_fixed_point() -> None:
+    """standing_load_factor is the n₁ the law computes for a robot standing on both feet."""
+    controller = started()
+    controller.step(synthetic_state(TS, (0.0, 0.0), standing_loads()))
+    assert standing_load_factor(CompliantParams(), coman_info().mass_kg) == pytest.approx(steady_load_factor(), rel=1e-12)
+    assert controller.load_factor == pytest.approx(steady_load_factor(), rel=1e-12)
+
+
+@pytest.mark.parametrize("direction_deg, axis", [(0.0, 0), (90.0, 1)])
+def test_a_held_push_moves_the_zmp_further_by_the_laws_admittance(direction_deg: float, axis: int) -> None:
+    """30 N held 2 s at the pelvis: the steady ZMP offset is the open loop's over (1 − n₁·K·κ).
+
+    The law moves the hip toward the ZMP error, so the ZMP of a held push
+    reaches the feet's edge at that share of the open loop's force (0.92
+    forward, 0.84 sideways on COMAN). The ZMP is the simulator's, averaged
+    over the last 0.5 s of the push, less its value standing.
+    """
+    offsets = []
+    for controller in ("open-loop", "compliant"):
+        scenario = build_scenario({"duration_s": 3.0, "controller": controller, "push": {
+            "peak_n": 30.0, "duration_s": 2.0, "shape": "constant", "at_s": 1.0, "body": "pelvis",
+            "direction_deg": direction_deg}}, "test")
+        result = run(scenario).result
+        assert not result.fell
+        time_s, zmp = result.log["time_s"], result.log["zmp_true_m"][:, axis]
+        offsets.append(zmp[time_s > 2.5].mean() - zmp[(time_s > 0.5) & (time_s < 1.0)].mean())
+    share = held_force_share(CompliantParams(), coman_info())[axis]
+    assert offsets[0] > 0.04  # the push moved the open loop's ZMP by centimetres
+    assert offsets[1] / offsets[0] == pytest.approx(1.0 / share, rel=0.02)

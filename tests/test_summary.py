@@ -62,3 +62,29 @@ def test_readme_states_what_the_committed_studies_measured() -> None:
     readme = (ROOT / "README.md").read_text()
     start, end = readme.index(STUDIES_BEGIN), readme.index(STUDIES_END) + len(STUDIES_END)
     assert readme[start:end] == generated_block(STUDIES_BEGIN, STUDIES_END, study_lines(*documents))
+
+
+def test_readme_states_the_compliant_laws_held_push_share_as_predicted_and_measured() -> None:
+    """The README's shares: held_force_share's prediction and the committed capacity's ratios, to 2 decimals."""
+    import re
+
+    import mujoco
+
+    from poise.control.compliant import CompliantParams, held_force_share
+    from poise.robot.info import robot_info
+    from poise.robot.model import RobotModel
+    from poise.robot.registry import load_robot
+
+    spec = load_robot("coman")
+    info = robot_info(RobotModel(spec, mujoco.MjModel.from_xml_path(str(spec.model_file))), 0.005)
+    predicted_x, predicted_y = held_force_share(CompliantParams(), info)
+    capacity = json.loads((ROOT / "docs" / "capacity" / "coman-held-pelvis-compliant.json").read_text())
+    assert capacity["directions_deg"] == [0.0, 90.0, 180.0, 270.0] and capacity["push"]["body"] == "pelvis"
+    ours, theirs = capacity["controllers"]["compliant"], capacity["controllers"]["open-loop"]
+    forward, side, backward = (ours[k] / theirs[k] for k in (0, 1, 2))
+    readme = re.sub(r"\s+", " ", (ROOT / "README.md").read_text())
+    assert (f"predicted {predicted_x:.2f} forward and backward and {predicted_y:.2f} sideways on COMAN" in readme)
+    assert (f"{forward:.2f} forward, {backward:.2f} backward and {side:.2f} sideways. Its held-push harms are"
+            in readme)
+    for measured, predicted in ((forward, predicted_x), (backward, predicted_x), (side, predicted_y)):
+        assert abs(measured - predicted) < 0.03  # within the bisection's 0.5 N of ~30–54 N and the model's rounding

@@ -58,6 +58,19 @@ What poise's state offers, and how the law is fitted to it:
   1.5 s before the push.
 - The optional vertical admittance (C_z·ż + K_z·z = 1 − ΣFz/(m·g)) is not
   implemented: the pelvis is held at its standing height.
+
+What the law does to a held push (:func:`held_force_share`): the hip moves
+*toward* the ZMP error, so a force held at height h, whose moment puts the
+ZMP F·h/(m·g) ahead of the CoM, also moves the CoM that way. At rest,
+Δ = n₁·K·(p − p_d) and the CoM follows the hip by κ = ∂c/∂p_pelvis, so
+p − p_d = (s + h/(m·g))·F / (1 − n₁·K·κ) for a posture that itself yields
+s metres per newton: the ZMP reaches the sole's edge at (1 − n₁·K·κ) of the
+force that the same posture without the law holds. On COMAN (κ = 0.75,
+n₁ = 1.04) that is 0.92 of the open loop's held force forward and backward
+(K_x = 0.1) and 0.84 sideways (K_y = 0.2); measured at the pelvis, 2 s
+(docs/capacity/coman-held-pelvis-compliant.json): 0.92, 0.91 and 0.83. The
+authors' gains make it yield by design; the no-harm study's held-push rows
+where it falls and the open loop stands are this.
 """
 
 from __future__ import annotations
@@ -102,6 +115,24 @@ class CompliantParams:
     load_floor_n: float = 10.0
     load_reference_fraction: float = 0.9
     load_factor_max: float = 1.2
+
+
+def standing_load_factor(params: CompliantParams, mass_kg: float) -> float:
+    """n₁ at the load filter's fixed point for a robot standing on both feet: (m·g − 2·floor)/(f·m·g), clipped."""
+    weight = mass_kg * GRAVITY_M_S2
+    return min(max((weight - 2.0 * params.load_floor_n) / (params.load_reference_fraction * weight), 0.0),
+               params.load_factor_max)
+
+
+def held_force_share(params: CompliantParams, info: RobotInfo) -> tuple[float, float]:
+    """(x, y): the share 1 − n₁·K·κ of a held force that the law leaves the posture (see the module docstring).
+
+    The largest force held with the ZMP inside the feet, over the same
+    posture's without the law: the steady ZMP offset grows by 1/(1 − n₁·K·κ).
+    """
+    n1 = standing_load_factor(params, info.mass_kg)
+    kappa = info.com_per_pelvis
+    return 1.0 - n1 * params.kx * float(kappa[0]), 1.0 - n1 * params.ky * float(kappa[1])
 
 
 class CompliantStabilizer(Stabilizer):
