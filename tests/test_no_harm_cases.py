@@ -22,6 +22,8 @@ CASES = [
     ("attitude", {"peak_n": 340.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis"}),
     # a held push: the free-body trunk drifting forward without the integral action
     ("attitude", {"peak_n": 50.0, "duration_s": 2.0, "shape": "constant", "at_s": 1.0, "body": "pelvis"}),
+    # the trunk straightened against a sideways rock (angle from the vertical), the roll loop's feed-forward
+    ("attitude", {"peak_n": 300.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 90.0}),
 ]
 
 

@@ -80,6 +80,13 @@ class AttitudeParams:
         reference_time_constant_s: τ of the torso's reference plan (0: from the
             measured state, the seed's rule).
         max_lead_rad: the plan's anti-windup bound (rad).
+        from_soles: the loop's error is the torso's angle relative to the soles
+            (their tilt, ``RobotState.support_tilt_rad``, subtracted), so a whole
+            body rocking on the edge of its feet is no error; False: the angle
+            from the vertical, the seed's.
+        feed_forward: the reference's rate and angular acceleration go to the
+            servos with the angle (the torque of the commanded motion,
+            :mod:`poise.robot.servo`); False: the angle alone.
     """
 
     n1: int = 1
@@ -96,6 +103,8 @@ class AttitudeParams:
     input_disturbance_hz: float | None = 0.5
     reference_time_constant_s: float = 0.0
     max_lead_rad: float = math.inf
+    from_soles: bool = False
+    feed_forward: bool = True
 
 
 #: The seed's first-order reference with a torso plan (τ = 0.1 s, 0.1 rad anti-windup) and a
@@ -107,6 +116,23 @@ class AttitudeParams:
 #: onset cost COMAN 7–13 % of the standing posture's capacity there.
 FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_acceleration_rad_s2=10.0,
                                       reference_time_constant_s=0.1, max_lead_rad=0.1)
+
+#: The attitude controller's pitch and roll loops: :class:`AttitudeParams` and
+#: :data:`FIRST_ORDER_ATTITUDE` measuring the torso from the soles, the roll loop
+#: without feed-forward. Measured on COMAN, 0.1 s half sines at the pelvis that the
+#: standing posture survives near the feet-flat bound (300 N sideways, 450 N on the
+#: forward diagonals, 200 N backward): the loops measuring from the vertical
+#: straightened a trunk that rocked with the feet, and an upper body turning
+#: against the tip hands its share of the tip's angular momentum to the CoM (it
+#: ran past the soles' edge where the rigid posture's stopped: 10.7 against 7.4 cm
+#: at 300 N sideways); measuring from the soles alone still fell at 300 N
+#: sideways: the roll loop's angular acceleration, fed to the servos, is carried
+#: in the servo model by a vertical force couple between the feet (knee targets
+#: ±3° apart 20 ms into the push) that loads the foot the push already loads.
+#: With both, all five stand, and the paper's neck push too (20° of pitch;
+#: paper 18.6°).
+ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True)
+ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False)
 
 
 class AttitudeAxis:
@@ -148,22 +174,22 @@ class AttitudeController(Stabilizer):
     """The seed's attitude controller, pitch and roll; the pelvis holds its standing position.
 
     Args:
-        params: the pitch loop's settings (default :class:`AttitudeParams`, the free-body reference).
-        roll: the roll loop's (default :data:`FIRST_ORDER_ATTITUDE` with ``params`` defaulted too, else ``params``).
+        params: the pitch loop's settings (default :data:`ATTITUDE_PITCH`, the free-body reference).
+        roll: the roll loop's (default :data:`ATTITUDE_ROLL` with ``params`` defaulted too, else ``params``).
     """
 
     name = "attitude"
 
     def __init__(self, params: AttitudeParams | None = None, roll: AttitudeParams | None = None) -> None:
         super().__init__()
-        self.params = params or AttitudeParams()
-        self.roll_params = roll or (FIRST_ORDER_ATTITUDE if params is None else self.params)
+        self.params = params or ATTITUDE_PITCH
+        self.roll_params = roll or (ATTITUDE_ROLL if params is None else self.params)
 
     @classmethod
     def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "AttitudeController":
         """Default parameters but the SVD extension's strength (and how it acts), in both loops."""
-        return cls(replace(AttitudeParams(), robust=strength, robust_via=via),
-                   replace(FIRST_ORDER_ATTITUDE, robust=strength, robust_via=via))
+        return cls(replace(ATTITUDE_PITCH, robust=strength, robust_via=via),
+                   replace(ATTITUDE_ROLL, robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
         self.axes = [AttitudeAxis(self.params, info.ts), AttitudeAxis(self.roll_params, info.ts)]
@@ -176,10 +202,15 @@ class AttitudeController(Stabilizer):
         tilt, tilt_rate = state.support_tilt_rad, state.support_tilt_rate_rad_s
         angle, rate, acceleration = np.zeros(2), np.zeros(2), np.zeros(2)
         for k, (axis, (theta, omega), target) in enumerate(zip(self.axes, measured, self.targets)):
-            a = axis.acceleration(float(theta), float(omega), target)
+            # From the soles: the torso relative to the feet, as the IK realises it.
+            on_feet, on_feet_rate = float(theta - tilt[k]), float(omega - tilt_rate[k])
+            if axis.params.from_soles:
+                a = axis.acceleration(on_feet, on_feet_rate, target)
+            else:
+                a = axis.acceleration(float(theta), float(omega), target)
             # The plan moves the torso relative to the feet, as the IK realises it: realigned to the world
             # angle, a sole's tilt (a foot rocking on its edge) would be added to the hips every period.
-            position, velocity = axis.plan.step([theta - tilt[k]], [omega - tilt_rate[k]], [a])
+            position, velocity = axis.plan.step([on_feet], [on_feet_rate], [a])
             limit = axis.params.max_angle_rad
             angle[k] = min(max(float(position[0]), target - limit), target + limit)
             rate[k], acceleration[k] = float(velocity[0]), a
@@ -191,6 +222,9 @@ class AttitudeController(Stabilizer):
 
     def _step(self, state: RobotState) -> BodyReference:
         angle, rate, acceleration = self.torso_motion(state)
+        for k, axis in enumerate(self.axes):
+            if not axis.params.feed_forward:
+                rate[k] = acceleration[k] = 0.0
         return BodyReference(
             self.info.standing_pelvis_m.copy(), float(angle[0]), float(angle[1]),
             torso_pitch_rate_rad_s=float(rate[0]), torso_roll_rate_rad_s=float(rate[1]),
