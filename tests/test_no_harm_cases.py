@@ -17,6 +17,9 @@ CASES = [
     ("zmp", {"peak_n": 160.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}),
     ("zmp", {"peak_n": 90.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}),
     ("dcm", {"peak_n": 160.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}),
+    # 103 % of the feet-flat bound: the standing posture rocks on its heels; the CoM plan once followed it back
+    ("dcm", {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
+    ("lqr", {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
     ("integrated-ni", {"peak_n": 160.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
     # the attitude controller's trunk braking at a pelvis push's onset (the seed's first-order reference)
     ("attitude", {"peak_n": 340.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis"}),

@@ -25,19 +25,31 @@ def test_zero_time_constant_is_the_papers_rule() -> None:
         np.testing.assert_allclose(velocity, [e[1] for e in expected], rtol=0, atol=1e-15)
 
 
-def test_a_held_offset_decays_with_the_time_constant() -> None:
-    """The robot held 1 cm from where the plan started: the plan relaxes toward it as e^{−t/τ}."""
-    tau = 0.1
-    plan = ReferencePlan(tau, TS, math.inf)
+def held_offset_gaps(plan: ReferencePlan, saturated: bool = False) -> list[float]:
+    """The gaps between the plan and a robot held 1 cm from where the plan started, over 0.3 s."""
     zero = np.zeros(1)
     plan.step(zero, zero, zero)  # the plan starts at 0
     measured = np.array([0.01])
     gaps = []
     for _ in range(60):  # 0.3 s
-        position, _ = plan.step(measured, zero, zero)
+        position, _ = plan.step(measured, zero, zero, saturated)
         gaps.append(float(measured[0] - position[0]))
-    assert gaps[-1] == pytest.approx(0.01 * math.exp(-60 * TS / tau), rel=1e-9)
+    return gaps
+
+
+def test_a_held_offset_decays_with_the_time_constant() -> None:
+    """The robot held 1 cm from where the plan started: the plan relaxes toward it as e^{−t/τ}."""
+    gaps = held_offset_gaps(ReferencePlan(0.1, TS, math.inf))
+    assert gaps[-1] == pytest.approx(0.01 * math.exp(-60 * TS / 0.1), rel=1e-9)
     assert all(later < earlier for earlier, later in zip(gaps, gaps[1:]))
+
+
+def test_saturated_steps_relax_with_the_saturated_time_constant() -> None:
+    """Marked saturated, the plan relaxes with its saturated τ (0.5 s), otherwise with τ (0.1 s)."""
+    plan = ReferencePlan(0.1, TS, math.inf, saturated_time_constant_s=0.5)
+    assert held_offset_gaps(plan, saturated=True)[-1] == pytest.approx(0.01 * math.exp(-60 * TS / 0.5), rel=1e-9)
+    plan.reset()
+    assert held_offset_gaps(plan)[-1] == pytest.approx(0.01 * math.exp(-60 * TS / 0.1), rel=1e-9)
 
 
 def test_the_plan_never_leads_by_more_than_its_bound() -> None:
@@ -58,3 +70,5 @@ def test_bad_settings_are_refused() -> None:
         ReferencePlan(math.inf, TS, 1.0)
     with pytest.raises(ValueError, match="max_lead"):
         ReferencePlan(0.1, TS, 0.0)
+    with pytest.raises(ValueError, match="saturated_time_constant_s"):
+        ReferencePlan(0.1, TS, 1.0, saturated_time_constant_s=math.nan)

@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 
 from poise.control.controller import Controller
 from poise.control.plan import ReferencePlan
+from poise.physics import capture_point, pendulum_rate
 from poise.types import BodyReference, RobotInfo, RobotState
 
 FloatArray = NDArray[np.float64]
@@ -42,13 +43,14 @@ class Stabilizer(Controller[BodyReference]):
     def __init__(self) -> None:
         super().__init__()
         self._box: FloatArray | None = None  # the ZMP box, computed once per run
+        self._standing_extent: tuple[float, float, float, float] | None = None
         #: The CoM reference's plan (x, y); a subclass sets its time constant in ``_start``.
         self.com_plan = ReferencePlan(0.0, 0.005, math.inf)
 
     def reset(self, state: RobotState, info: RobotInfo) -> BodyReference:
         """Start from the current state; returns the first reference."""
         self.com_plan = ReferencePlan(0.0, info.ts, math.inf)
-        self._box = None
+        self._box = self._standing_extent = None
         return super().reset(state, info)
 
     def step(self, state: RobotState) -> BodyReference:
@@ -73,10 +75,9 @@ class Stabilizer(Controller[BodyReference]):
         standing posture survives, then threw the robot over). A polygon
         narrower than twice the margin gives its centre.
         """
-        assert self.info is not None
         if self._box is None:
-            polygon = self.info.support_polygon_m
-            low, high = polygon.min(axis=0) + margin_m, polygon.max(axis=0) - margin_m
+            x_min, y_min, x_max, y_max = self._standing_box()
+            low, high = np.array([x_min, y_min]) + margin_m, np.array([x_max, y_max]) - margin_m
             centre = 0.5 * (low + high)
             self._box = np.array([np.minimum(low, centre), np.maximum(high, centre)])
         return self._box
@@ -97,9 +98,45 @@ class Stabilizer(Controller[BodyReference]):
         )
 
     def com_step(self, state: RobotState, acceleration: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """(c_ref − c, ċ_ref) in x and y: the CoM plan's next step under ``acceleration`` (m, m/s)."""
-        position, velocity = self.com_plan.step(state.com_m[:2], state.com_velocity_m_s[:2], acceleration)
+        """(c_ref − c, ċ_ref) in x and y: the CoM plan's next step under ``acceleration`` (m, m/s).
+
+        A plan with a saturated time constant relaxes with it while the ankles
+        are saturated (:meth:`ankles_saturated`).
+        """
+        plan = self.com_plan
+        saturated = plan.saturated_memory != plan.memory and self.ankles_saturated(state)
+        position, velocity = plan.step(state.com_m[:2], state.com_velocity_m_s[:2], acceleration, saturated)
         return position - state.com_m[:2], velocity
+
+    def ankles_saturated(self, state: RobotState, zmp_tolerance_m: float = 0.005,
+                         capture_tolerance_m: float = 0.01) -> bool:
+        """Whether the ankles can no longer hold the robot: the measured ZMP at the feet's edge (within
+        ``zmp_tolerance_m`` of the standing polygon's box, or unmeasured) and the capture point
+        ξ = c + ċ/ω within ``capture_tolerance_m`` of that box's edge or beyond it (m).
+
+        There the feet are about to rock, or rock, and only the posture's own
+        resistance is left.
+        """
+        assert self.info is not None
+        x_min, y_min, x_max, y_max = self._standing_box()
+        zx, zy = float(state.zmp_m[0]), float(state.zmp_m[1])
+        inside = (x_min + zmp_tolerance_m < zx < x_max - zmp_tolerance_m
+                  and y_min + zmp_tolerance_m < zy < y_max - zmp_tolerance_m)  # False for a NaN
+        if inside:
+            return False
+        omega = pendulum_rate(self.info.com_height_m)
+        xi_x, xi_y = (float(capture_point(state.com_m[k], state.com_velocity_m_s[k], omega)) for k in range(2))
+        return not (x_min + capture_tolerance_m < xi_x < x_max - capture_tolerance_m
+                    and y_min + capture_tolerance_m < xi_y < y_max - capture_tolerance_m)
+
+    def _standing_box(self) -> tuple[float, float, float, float]:
+        """(x_min, y_min, x_max, y_max) of the standing support polygon (m), computed once per run."""
+        assert self.info is not None
+        if self._standing_extent is None:
+            polygon = self.info.support_polygon_m
+            low, high = polygon.min(axis=0), polygon.max(axis=0)
+            self._standing_extent = (float(low[0]), float(low[1]), float(high[0]), float(high[1]))
+        return self._standing_extent
 
     def pelvis_motion(self, state: RobotState, com_step_m: FloatArray, com_velocity_m_s: FloatArray,
                       com_acceleration_m_s2: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:

@@ -77,12 +77,24 @@ class DcmParams:
             slower than the standing posture, with 0.1 s faster after every push
             of the no-harm study.
         max_com_lead_m: the plan's anti-windup bound (m).
+        saturated_time_constant_s: τ of the CoM plan while the ankles are
+            saturated (the measured ZMP at the feet's edge and the capture point
+            within 1 cm of it: :meth:`~poise.control.base.Stabilizer.ankles_saturated`),
+            0.5 s: there only the posture's springs resist, so the plan stops
+            accepting the push. Measured on COMAN, 200 N for 0.1 s backward at the
+            pelvis (103 % of the feet-flat bound), which the standing posture
+            survives by rocking on its heels: with τ throughout, the plan followed
+            the CoM back, the hips moved 7 cm behind where they stand and the
+            robot fell over its heels. Without the capture-point condition the
+            plan also held at the edge under pushes the ankles do capture (180 N
+            forward at the pelvis: 4.4° of torso pitch against 2.9°).
     """
 
     dcm_gain: float = 3.0
     margin_m: float = 0.0
     reference_time_constant_s: float = 0.1
     max_com_lead_m: float = 0.02
+    saturated_time_constant_s: float | None = 0.5
 
 
 class DcmStabilizer(Stabilizer):
@@ -100,7 +112,8 @@ class DcmStabilizer(Stabilizer):
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
         self.omega = pendulum_rate(info.com_height_m)
-        self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m)
+        self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m,
+                                      self.params.saturated_time_constant_s)
         self.capture_point_ref_m = state.com_m[:2].copy()  # at rest ξ = c
         self.capture_point_m = self.capture_point_ref_m.copy()
         self.desired_zmp_m = self.capture_point_ref_m.copy()

@@ -118,6 +118,10 @@ class LqrParams:
             as the ZMP controller's (0.1 s fell under a 200 N push backward at the
             pelvis that the standing posture survives, and settled slower).
         max_com_lead_m: the plan's anti-windup bound (m).
+        saturated_time_constant_s: τ of the CoM plan while the ankles are
+            saturated, 0.5 s, as :class:`~poise.control.dcm.DcmParams`'s (measured
+            the same way: the LQR fell under the same 200 N backward pelvis push
+            with τ throughout, and stands it with this).
         tolerance: relative convergence threshold of the Riccati recursion.
         max_iterations: its budget (it takes ~10³ at Ts = 5 ms: P converges as
             λ^{2k}, |λ| = e^{−4.4·Ts} ≈ 0.978).
@@ -129,6 +133,7 @@ class LqrParams:
     margin_m: float = 0.0
     reference_time_constant_s: float = 0.25
     max_com_lead_m: float = 0.02
+    saturated_time_constant_s: float | None = 0.5
     tolerance: float = 1e-12
     max_iterations: int = 100_000
 
@@ -158,7 +163,7 @@ class LqrStabilizer(Stabilizer):
             model.a, model.b, self.state_weight, self.input_weight, self.cross_weight,
             tolerance=p.tolerance, max_iterations=p.max_iterations)
         self._g_over_z = GRAVITY_M_S2 / info.com_height_m
-        self.com_plan = ReferencePlan(p.reference_time_constant_s, info.ts, p.max_com_lead_m)
+        self.com_plan = ReferencePlan(p.reference_time_constant_s, info.ts, p.max_com_lead_m, p.saturated_time_constant_s)
         self.target = state.com_m[:2].copy()
         self.zmp_command_m = self.target.copy()
 

@@ -45,25 +45,37 @@ class ReferencePlan:
         time_constant_s: τ (s), ≥ 0; 0 makes every reference from the measured state.
         ts: control period (s), > 0.
         max_lead: the largest |x_p − x_ref(measured)| kept, in the axis' unit (> 0; inf for no limit).
+        saturated_time_constant_s: τ for the steps its caller marks ``saturated``
+            (a stabilizer: while the measured ZMP is at the feet's edge), ≥ 0;
+            None: τ always.
     """
 
-    def __init__(self, time_constant_s: float, ts: float, max_lead: float) -> None:
-        if not (math.isfinite(time_constant_s) and time_constant_s >= 0.0):
-            raise ValueError(f"time_constant_s must be finite and >= 0; got {time_constant_s!r}")
+    def __init__(self, time_constant_s: float, ts: float, max_lead: float,
+                 saturated_time_constant_s: float | None = None) -> None:
+        for name, value in (("time_constant_s", time_constant_s),
+                            ("saturated_time_constant_s", saturated_time_constant_s)):
+            if value is not None and not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"{name} must be finite and >= 0; got {value!r}")
         if not max_lead > 0.0:
             raise ValueError(f"max_lead must be > 0; got {max_lead!r}")
         self.ts = ts
-        self.memory = math.exp(-ts / time_constant_s) if time_constant_s > 0.0 else 0.0
+        self.memory = self._memory(time_constant_s)
+        self.saturated_memory = self.memory if saturated_time_constant_s is None else self._memory(
+            saturated_time_constant_s)
         self.max_lead = max_lead
         self._position: list[float] | None = None  # the plan, one entry per axis
         self._velocity: list[float] | None = None
+
+    def _memory(self, time_constant_s: float) -> float:
+        """β = e^{−Ts/τ} (0 for τ = 0)."""
+        return math.exp(-self.ts / time_constant_s) if time_constant_s > 0.0 else 0.0
 
     def reset(self) -> None:
         """Forget the plan: the next step starts from the measured state."""
         self._position = self._velocity = None
 
-    def step(self, position: FloatArray, velocity: FloatArray,
-             acceleration: FloatArray) -> tuple[FloatArray, FloatArray]:
+    def step(self, position: FloatArray, velocity: FloatArray, acceleration: FloatArray,
+             saturated: bool = False) -> tuple[FloatArray, FloatArray]:
         """The reference (position, velocity) one period ahead under ``acceleration``.
 
         Plain floats per axis (the axes are one to three numbers, and numpy's
@@ -73,8 +85,9 @@ class ReferencePlan:
         Args:
             position, velocity: the measured state, one entry per axis.
             acceleration: what the stabilizer applies now, one entry per axis.
+            saturated: relax with the saturated time constant this step.
         """
-        ts, beta, lead_limit = self.ts, self.memory, self.max_lead
+        ts, beta, lead_limit = self.ts, self.saturated_memory if saturated else self.memory, self.max_lead
         plan = None if beta == 0.0 or self._position is None else zip(self._position, self._velocity)
         new_position, new_velocity = [], []
         positions = np.asarray(position, dtype=float).tolist()
