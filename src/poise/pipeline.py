@@ -35,7 +35,7 @@ from poise.control.whole_body import WholeBodyPlanner
 from poise.errors import ConfigError
 from poise.robot.estimator import Estimator
 from poise.robot.ik import LegIK
-from poise.robot.info import robot_info
+from poise.robot.info import standing_info
 from poise.robot.model import RobotModel
 from poise.robot.rollouts import ModelRollouts
 from poise.robot.servo import ServoCommand, tracking_schedule
@@ -85,7 +85,7 @@ class BalancePipeline:
         if isinstance(self.controller, WholeBodyPlanner):
             self.rollouts = ModelRollouts(self.model, robot.control_dt_s, robot.actuation, self.controller.threads)
             self.controller.bind(self.rollouts)
-        self.info: RobotInfo = robot_info(self.model, robot.control_dt_s)
+        self.info: RobotInfo = standing_info(robot.spec, robot.control_dt_s)  # that of self.model
         self.estimator = Estimator(self.model, robot.control_dt_s)
         self.ik = LegIK(self.model)
         self.servo = ServoCommand(self.model) if robot.actuation == "series-elastic" else None

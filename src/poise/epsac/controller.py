@@ -47,6 +47,7 @@ cancels a lasting d̂ (u → −d̂), the integral action the realignment remove
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -56,9 +57,9 @@ from poise.errors import quote
 
 from poise.epsac.disturbance import DisturbanceModel
 from poise.epsac.gain import matched_weight
-from poise.epsac.linear_maps import EpsacStep, linear_maps
+from poise.epsac.linear_maps import EpsacStep, LinearMaps, linear_maps
 from poise.epsac.model import LinearModel
-from poise.epsac.predictor import Predictor
+from poise.epsac.predictor import Predictor, prediction_steps
 from poise.epsac.qp import HorizonQP, QpStatus
 from poise.epsac.robust import RobustG, robustify
 from poise.epsac.validation import (
@@ -128,6 +129,75 @@ def _require_bounded_growth(plant: LinearModel, n2: int) -> None:
             f"n2 = {n2} samples, beyond {MAX_GROWTH:.0e} (the prediction would be ill-conditioned or overflow): "
             f"n2 must be in [1, {longest}] for this plant, or stabilise it first"
         )
+
+
+@dataclass(frozen=True, eq=False)
+class _Design:
+    """What an :class:`Epsac` derives from its plant and settings alone (shared, read-only arrays).
+
+    Attributes:
+        weight: λ, the move penalty the law uses (the matched one with ``robust_via="penalty"``).
+        predictor: the prediction rows and G.
+        robust_g: G_c of the SVD extension (G itself at strength 0).
+        hessian: GᵀG + λI of the G the law uses.
+        maps: the law as matrices on z (:func:`~poise.epsac.linear_maps.linear_maps`).
+    """
+
+    weight: float
+    predictor: Predictor
+    robust_g: RobustG
+    hessian: FloatArray
+    maps: LinearMaps
+
+
+#: Designs built in this process, by their inputs' values: a study builds the same controllers run after run.
+_DESIGNS: dict[tuple[object, ...], _Design] = {}
+
+
+def _design(plant: LinearModel, disturbance: DisturbanceModel, n1: int, n2: int, nu: int, alpha: float,
+            weight: float, strength: float, robust_via: RobustVia, match_error: ArrayLike | None) -> _Design:
+    """The design of these (validated) settings: built once per process, then the same object.
+
+    The key holds every input's value (the arrays' bytes), so an equal
+    setting gets the arrays an own build would compute, bit for bit.
+
+    Raises:
+        ValueError: a prediction that overflows, a ``match_error`` of the wrong size or not finite, or moves
+            the outputs do not see (rank of G below ``nu`` with ``weight = 0``).
+    """
+    error = None
+    if robust_via == "penalty" and match_error is not None:
+        error = as_shape("match_error", match_error, (prediction_steps(n1, n2).size,))
+        require_finite("match_error", error)
+    key = (plant.a.tobytes(), plant.a.shape, plant.b.tobytes(), plant.c.tobytes(), disturbance.c.tobytes(),
+           disturbance.d.tobytes(), *(x.hex() for x in (plant.d, plant.ts, alpha, weight, strength)),  # −0.0 ≠ 0.0
+           n1, n2, nu, robust_via, None if error is None else error.tobytes())
+    design = _DESIGNS.get(key)
+    if design is not None:
+        return design
+    predictor = Predictor.build(plant, disturbance, n1, n2, nu)
+    if not all(np.isfinite(m).all() for m in (predictor.g, predictor.state_rows, predictor.held_input)):
+        raise ValueError(f"plant: its prediction over k = {n1}..{n2} overflows (inf/NaN entries in G): "
+                         f"rescale the plant (a, b, c, d) or lower n2")
+    if robust_via == "penalty":
+        weight = matched_weight(plant, n1, n2, nu, robust=strength, weight=weight, alpha=alpha, error=error)
+        strength = 0.0
+    robust_g = robustify(predictor.g, strength)
+    g_used = robust_g.g
+    if weight == 0.0 and np.linalg.matrix_rank(g_used) < nu:
+        raise ValueError(
+            f"nu = {nu} moves are not all seen by the predicted outputs k = {n1}..{n2} "
+            f"(G has rank {np.linalg.matrix_rank(g_used)}): lower nu, raise n2, or set weight > 0"
+        )
+    hessian = g_used.T @ g_used + weight * np.eye(nu)
+    gain = np.linalg.solve(hessian, g_used.T)  # (GᵀG + λI)⁻¹ Gᵀ
+    design = _Design(weight, predictor, robust_g, hessian,
+                     linear_maps(plant, disturbance, predictor, alpha, n2, gain, g_used))
+    for array in (*vars(predictor).values(), *vars(robust_g).values(), hessian, *vars(design.maps).values()):
+        if isinstance(array, np.ndarray):
+            array.flags.writeable = False  # shared by every controller of this design
+    _DESIGNS[key] = design
+    return design
 
 
 class Epsac:
@@ -218,40 +288,20 @@ class Epsac:
         self.disturbance = disturbance if disturbance is not None else DisturbanceModel.integrator()
         self.alpha = float(alpha)
         self.robust, self.robust_via = strength, robust_via
-        self.weight = float(weight)
-        self.predictor = Predictor.build(plant, self.disturbance, n1, n2, nu)
-        if not all(np.isfinite(m).all() for m in (self.predictor.g, self.predictor.state_rows, self.predictor.held_input)):
-            raise ValueError(f"plant: its prediction over k = {n1}..{n2} overflows (inf/NaN entries in G): "
-                             f"rescale the plant (a, b, c, d) or lower n2")
-        if robust_via == "penalty":
-            error = None
-            if match_error is not None:
-                error = as_shape("match_error", match_error, (self.predictor.steps.size,))
-                require_finite("match_error", error)
-            self.weight = matched_weight(plant, n1, n2, nu, robust=strength, weight=self.weight, alpha=self.alpha,
-                                         error=error)
-            strength = 0.0
-        self.robust_g: RobustG = robustify(self.predictor.g, strength)
+        design = _design(plant, self.disturbance, n1, n2, nu, self.alpha, float(weight), strength, robust_via,
+                         match_error)
+        self.weight, self.predictor, self.robust_g = design.weight, design.predictor, design.robust_g
         self._rows = self.predictor.steps.size
         self.set_bounds(u_min=u_min, u_max=u_max, y_min=y_min, y_max=y_max)
-
-        g_used = self.G_used
-        if self.weight == 0.0 and np.linalg.matrix_rank(g_used) < nu:
-            raise ValueError(
-                f"nu = {nu} moves are not all seen by the predicted outputs k = {n1}..{n2} "
-                f"(G has rank {np.linalg.matrix_rank(g_used)}): lower nu, raise n2, or set weight > 0"
-            )
-        hessian = g_used.T @ g_used + self.weight * np.eye(nu)
-        gain = np.linalg.solve(hessian, g_used.T)  # (GᵀG + λI)⁻¹ Gᵀ
         # The output bounds are a statement about the physical output, so they
         # hold on the nominal prediction Ȳ + G·U; the robust G_c shapes the cost.
         # (With G_c in the bounds too, the cart-table demo's ZMP left a 0.1 m
         # bound by 3 mm: G_c is a design matrix, not the plant's response.)
-        self._qp = HorizonQP(hessian, g_used, self.G)
+        self._qp = HorizonQP(design.hessian, self.G_used, self.G)  # its own DAQP workspaces (they warm-start)
         # [u(t−1), …; Ȳ], what the bounded quantities add to the moves: filled in place by a constrained step.
         self._offset = np.empty(nu + self._rows)
         self._offset_inputs, self._offset_outputs = self._offset[:nu], self._offset[nu:]
-        self._maps = linear_maps(plant, self.disturbance, self.predictor, self.alpha, n2, gain, g_used)
+        self._maps = design.maps
         self.last: EpsacStep | None = None
         self.reset()
 

@@ -84,7 +84,7 @@ class HorizonQP:
         self._kept = np.concatenate((np.arange(nu), nu + np.flatnonzero(controllable)))
         self._fixed = nu + np.flatnonzero(~controllable)
         rows = int(controllable.sum())
-        self._hessian = np.ascontiguousarray(hessian)
+        self._hessian = np.array(hessian, order="C")  # its own: DAQP keeps a writable view of it
         self._cost_map = (-cost_rows).T  # −G_cᵀ, laid out as G_cᵀ is (the same products, negated)
         self._a = np.ascontiguousarray(constraint_matrix[controllable])
         self._row_weight = np.abs(self._a).sum(axis=1)  # Σ_j |A_ij|, the scale of row i's tolerance

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+
 import mujoco
 import numpy as np
 
@@ -10,6 +12,7 @@ from poise.geometry import convex_hull
 from poise.rotations import torso_angles
 from poise.robot.ik import LegIK
 from poise.robot.model import RobotModel
+from poise.robot.spec import RobotSpec, per_spec
 
 #: Half the pelvis displacement of the central difference behind ``com_per_pelvis`` (m).
 _PELVIS_PROBE_M = 0.005
@@ -91,3 +94,10 @@ def robot_info(robot: RobotModel, ts: float) -> RobotInfo:
         standing_joint_positions_rad=robot.stand_qpos[robot.joint_qpos].copy(),
         joint_range_rad=robot.joint_range.copy(),
     )
+
+
+def standing_info(spec: RobotSpec, ts: float) -> RobotInfo:
+    """:func:`robot_info` of the spec's own model (as :meth:`~poise.robot.spec.RobotSpec.compile` makes it):
+    computed once per process and period ``ts`` (s), a copy each call."""
+    return copy.deepcopy(per_spec(spec, ("standing info", float(ts).hex()),
+                                  lambda: robot_info(RobotModel(spec, spec.compile()), ts)))

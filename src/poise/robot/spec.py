@@ -8,9 +8,11 @@ line per problem, what a model lacks.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import copy
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TypeVar
 
 import mujoco
 
@@ -111,8 +113,8 @@ class RobotSpec:
         return mujoco.MjSpec.from_file(str(self.model_file))
 
     def compile(self) -> mujoco.MjModel:
-        """The robot's compiled model."""
-        return self.model_spec().compile()
+        """The robot's compiled model: a fresh copy of the one compiled once per process (:func:`per_spec`)."""
+        return copy.copy(per_spec(self, "model", lambda: self.model_spec().compile()))
 
     def check(self, model: mujoco.MjModel) -> None:
         """Raise SpecError listing every name the model lacks."""
@@ -211,3 +213,28 @@ class RobotSpec:
         """Names of the joints driven by actuators, in actuator order."""
         return [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, int(model.actuator_trnid[a, 0]))
                 for a in range(model.nu)]
+
+
+T = TypeVar("T")
+
+#: What :func:`per_spec` built in this process: (the spec's id, a key) → (the spec, what was built).
+_PER_SPEC: dict[tuple[int, Hashable], tuple[RobotSpec, object]] = {}
+#: The most entries kept (the oldest goes first): a process runs a handful of robots and variants.
+_PER_SPEC_ENTRIES = 64
+
+
+def per_spec(spec: RobotSpec, key: Hashable, build: Callable[[], T]) -> T:
+    """``build()`` once per process for ``spec`` and ``key``, then the same object: share it read-only, or copy it.
+
+    For what depends only on the spec (its compiled models, the standing
+    facts of one): a study compiles the same robot run after run. The spec is
+    kept with the entry, so that its id stays its own; a changed spec file is
+    another spec (:func:`poise.robot.registry.load_robot`).
+    """
+    entry = (id(spec), key)
+    found = _PER_SPEC.get(entry)
+    if found is None:
+        if len(_PER_SPEC) >= _PER_SPEC_ENTRIES:
+            del _PER_SPEC[next(iter(_PER_SPEC))]
+        found = _PER_SPEC[entry] = (spec, build())
+    return found[1]  # type: ignore[return-value]

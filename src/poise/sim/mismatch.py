@@ -14,7 +14,10 @@ from poise.robot.model import RobotModel
 
 
 def apply_mismatch(robot: RobotModel, mismatch: MismatchConfig) -> None:
-    """Scale the simulated model in place (see :class:`poise.config.MismatchConfig`)."""
+    """Scale the simulated model in place (see :class:`poise.config.MismatchConfig`); no factor off 1: nothing."""
+    scales = (mismatch.mass_scale, mismatch.com_height_scale, mismatch.friction_scale, mismatch.stiffness_scale)
+    if all(scale == 1.0 for scale in scales):
+        return
     model = robot.model
     bodies = robot.robot_bodies()
     if mismatch.mass_scale != 1.0:

@@ -27,6 +27,7 @@ nothing the simulator knows reaches a controller except the readings.
 
 from __future__ import annotations
 
+import copy
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -42,9 +43,10 @@ from poise.errors import ConfigError
 from poise.experiments.metrics import compute_metrics, contact_onset_s
 from poise.geometry import signed_distance
 from poise.robot.actuation import StiffJoints, add_stiff_joints
-from poise.robot.info import robot_info
+from poise.robot.info import standing_info
 from poise.robot.model import RobotModel
 from poise.robot.registry import load_robot
+from poise.robot.spec import per_spec
 from poise.robot.sensors import SensorReader
 from poise.robot.servo import ServoCommand
 from poise.robot.target_guard import TargetGuard
@@ -101,19 +103,31 @@ class RunResult:
 
 
 def build_models(scenario: Scenario) -> tuple[RobotModel, RobotModel]:
-    """(simulated robot with any ball, the controller's model of the robot)."""
+    """(simulated robot with any ball, the controller's model of the robot).
+
+    The simulated model is compiled once per process for each timestep, ball
+    and actuation (:func:`~poise.robot.spec.per_spec`); each call gets its own copy, then mismatched.
+    """
     spec = load_robot(scenario.robot)
-    model_spec = spec.model_spec()
+    controller_robot = RobotModel(spec, spec.compile())
+    ball = scenario.ball
+    variant = ("simulated", float(scenario.physics_dt_s).hex(), None if ball is None else ball.model_dump_json(),
+               scenario.actuation)
+    sim_robot = RobotModel(spec, copy.copy(per_spec(spec, variant, lambda: _simulated_model(scenario, controller_robot))))
+    apply_mismatch(sim_robot, scenario.mismatch)
+    return sim_robot, controller_robot
+
+
+def _simulated_model(scenario: Scenario, controller_robot: RobotModel) -> mujoco.MjModel:
+    """The simulated robot's model as compiled: the scenario's timestep, any ball, any stiff motors."""
+    model_spec = controller_robot.spec.model_spec()
     model_spec.option.timestep = scenario.physics_dt_s
     if scenario.ball is not None:
         add_ball(model_spec, scenario.ball)
-    controller_robot = RobotModel(spec, spec.compile())
     if scenario.actuation == "stiff":
         add_stiff_joints(model_spec, controller_robot.actuated_joints,
                          controller_robot.stand_qpos[controller_robot.joint_qpos])
-    sim_robot = RobotModel(spec, model_spec.compile())
-    apply_mismatch(sim_robot, scenario.mismatch)
-    return sim_robot, controller_robot
+    return model_spec.compile()
 
 
 class Simulator:
@@ -159,7 +173,7 @@ class Simulator:
     @cached_property
     def info(self) -> RobotInfo:
         """What a controller knows of the robot: from its nominal model, as a pipeline computes it."""
-        return robot_info(self._nominal, self.scenario.control_dt_s)
+        return standing_info(self._nominal.spec, self.scenario.control_dt_s)
 
     def reset(self) -> SensorReadings:
         """Stand the robot up, its servos holding the standing posture; the first readings (again: a new run)."""
@@ -173,7 +187,9 @@ class Simulator:
         self._sensors = SensorModel(sc.sensors, sc.sensor_fault, sc.control_dt_s, sc.seed)
         self._stiff = StiffJoints(sim) if sc.actuation == "stiff" else None
         if self._stiff is None:
-            data.ctrl[:] = ServoCommand(self._nominal).targets(self._nominal.stand_qpos)
+            nominal = self._nominal  # the servo targets of the standing posture depend on the spec alone
+            data.ctrl[:] = per_spec(nominal.spec, "standing servo targets",
+                                    lambda: ServoCommand(nominal).targets(nominal.stand_qpos))
         self._guard = self._target_guard(data)
         self._probe = TruthProbe(sim)
         self._falls = FallClassifier(sim, self._probe, float(data.xpos[sim.pelvis][2]))
