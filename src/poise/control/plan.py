@@ -78,7 +78,9 @@ class ReferencePlan:
         plan = None if beta == 0.0 or self._position is None else zip(self._position, self._velocity)
         new_position, new_velocity = [], []
         positions = np.asarray(position, dtype=float).tolist()
-        accelerations = np.broadcast_to(np.asarray(acceleration, dtype=float), (len(positions),)).tolist()
+        accelerations = np.asarray(acceleration, dtype=float).tolist()  # one per axis, or one for all
+        if not isinstance(accelerations, list) or len(accelerations) != len(positions):
+            accelerations = np.broadcast_to(accelerations, (len(positions),)).tolist()  # (or numpy's error)
         for x, v, a in zip(positions, np.asarray(velocity, dtype=float).tolist(), accelerations):
             measured_position = x + v * ts + 0.5 * a * ts * ts
             measured_velocity = v + a * ts

@@ -422,7 +422,9 @@ class Epsac:
         if state is None:
             x = self._x
         else:
-            x = as_shape("state", state, (self.plant.order,))
+            order = self.plant.order  # the stabilizers' (position, velocity) in plain floats: one np.array
+            plain = type(state) is tuple and len(state) == order and all(type(v) is float for v in state)
+            x = np.array(state) if plain else as_shape("state", state, (order,))
             if not all(map(math.isfinite, x.tolist())):
                 raise ValueError(f"state must be finite (no NaN or inf); got {quote(x)}")
         d_hat = self._d_hat

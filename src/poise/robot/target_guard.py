@@ -38,7 +38,7 @@ class TargetGuard:
         # np.clip's bounds as np.maximum then np.minimum: the same values, a fraction of its call overhead
         guarded = np.minimum(np.maximum(guarded, self.low), self.high)
         guarded = np.minimum(np.maximum(guarded, self.last - self.max_step_rad), self.last + self.max_step_rad)
-        if not np.array_equal(guarded, targets):
+        if not (guarded == targets).all():  # np.array_equal of the same shapes, without its checks
             self.interventions += 1
         self.last = guarded
         return guarded.copy()

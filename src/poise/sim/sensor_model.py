@@ -61,15 +61,21 @@ class SensorModel:
             mujoco.mju_axisAngle2Quat(turn, error / max(np.linalg.norm(error), 1e-300), float(np.linalg.norm(error)))
             mujoco.mju_mulQuat(rotated, quat, turn)
             quat = rotated
-        return replace(
-            readings,
-            joint_positions_rad=readings.joint_positions_rad + rng.normal(size=readings.joint_positions_rad.shape) * n.encoder_rad,
-            joint_velocities_rad_s=readings.joint_velocities_rad_s
-            + rng.normal(size=readings.joint_velocities_rad_s.shape) * n.encoder_velocity_rad_s,
+        # One draw for every reading, split in the order of separate draws (the same numbers: a Generator's
+        # normals are one stream), and the readings built directly (dataclasses.replace costs more).
+        positions, velocities = readings.joint_positions_rad, readings.joint_velocities_rad_s
+        p = positions.size
+        v = p + velocities.size  # where each reading's draws end: p, v, v + 3, v + 9, v + 15
+        draws = rng.normal(size=v + 15)
+        return SensorReadings(
+            time_s=readings.time_s,
+            joint_positions_rad=positions + draws[:p].reshape(positions.shape) * n.encoder_rad,
+            joint_velocities_rad_s=velocities + draws[p:v].reshape(velocities.shape) * n.encoder_velocity_rad_s,
             imu_quat=quat,
-            imu_gyro_rad_s=readings.imu_gyro_rad_s + rng.normal(size=3) * n.gyro_rad_s,
-            foot_forces_n=readings.foot_forces_n + rng.normal(size=(2, 3)) * n.force_n,
-            foot_torques_nm=readings.foot_torques_nm + rng.normal(size=(2, 3)) * n.torque_nm,
+            imu_gyro_rad_s=readings.imu_gyro_rad_s + draws[v : v + 3] * n.gyro_rad_s,
+            imu_acc_m_s2=readings.imu_acc_m_s2,
+            foot_forces_n=readings.foot_forces_n + draws[v + 3 : v + 9].reshape(2, 3) * n.force_n,
+            foot_torques_nm=readings.foot_torques_nm + draws[v + 9 :].reshape(2, 3) * n.torque_nm,
         )
 
     def _faulty(self, readings: SensorReadings) -> SensorReadings:

@@ -28,6 +28,7 @@ nothing the simulator knows reaches a controller except the readings.
 from __future__ import annotations
 
 import copy
+import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -357,7 +358,7 @@ def _report_channels(report: StepReport) -> dict[str, object]:
         "com_velocity_est_m_s": state.com_velocity_m_s,
         "zmp_est_m": state.zmp_m,
         "zmp_margin_est_m": signed_distance(state.zmp_m, state.support_polygon_m)
-        if np.isfinite(state.zmp_m).all() else -np.inf,
+        if all(map(math.isfinite, state.zmp_m.tolist())) else -math.inf,
         "torso_pitch_est_rad": state.torso_pitch_rad,
         "torso_roll_est_rad": state.torso_roll_rad,
         "torso_pitch_rate_est_rad_s": state.torso_pitch_rate_rad_s,
