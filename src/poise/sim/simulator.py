@@ -114,7 +114,8 @@ def build_models(scenario: Scenario) -> tuple[RobotModel, RobotModel]:
     ball = scenario.ball
     variant = ("simulated", float(scenario.physics_dt_s).hex(), None if ball is None else ball.model_dump_json(),
                scenario.actuation)
-    sim_robot = RobotModel(spec, copy.copy(per_spec(spec, variant, lambda: _simulated_model(scenario, controller_robot))))
+    compiled = per_spec(spec, variant, lambda: _simulated_model(scenario, controller_robot))
+    sim_robot = RobotModel(spec, copy.copy(compiled))
     apply_mismatch(sim_robot, scenario.mismatch)
     return sim_robot, controller_robot
 
