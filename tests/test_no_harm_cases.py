@@ -39,6 +39,18 @@ def test_a_push_the_standing_posture_survives_is_survived(controller: str, push:
     assert not run(controller, duration_s=duration, push=push).result.fell
 
 
+def test_the_g1s_attitude_controller_stands_a_sideways_pelvis_push_the_standing_posture_stands() -> None:
+    """The G1 pushed 350 N for 0.1 s to the left at the pelvis (94 % of the feet-flat bound): the open loop and
+    the attitude controller stay up (its trunk, straightened against the rock, once threw it over)."""
+    try:
+        example_robot_data_dir("g1_description")
+    except RobotDataMissing:
+        pytest.skip("example-robot-data not installed: pip install 'poise[robots]'")
+    push = {"peak_n": 350.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 90.0}
+    for controller in ("open-loop", "attitude"):
+        assert not run(controller, duration_s=3.0, robot="g1", push=push).result.fell, controller
+
+
 def test_the_g1s_trunk_does_not_roll_it_over_where_it_stands() -> None:
     """The G1 pushed sideways at the neck with 200 N for 0.1 s (12.7 N·s; the standing G1 survives 13.9): I and
     the attitude controller stay up (their trunks once braked or rolled so that they fell)."""
