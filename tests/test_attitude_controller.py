@@ -6,6 +6,7 @@ import numpy as np
 
 from sim_helpers import PAPER_PUSH, run
 
+from poise.control.attitude import FIRST_ORDER_ATTITUDE as FIRST_ORDER_ATTITUDE_FOR_TEST
 from poise.control.attitude import AttitudeAxis, AttitudeParams
 from poise.models import double_integrator_model
 
@@ -36,3 +37,39 @@ def test_stays_up_under_the_paper_push_at_the_neck() -> None:
     assert not outcome.result.fell
     assert outcome.metrics["torso_pitch_max_deg"] > 2.0
     assert abs(np.degrees(log["torso_pitch_true_rad"][-1] - log["torso_pitch_true_rad"][0])) < 1.0
+
+
+def test_from_soles_a_body_rocking_as_one_piece_is_no_error_and_the_roll_loop_feeds_nothing_forward() -> None:
+    """COMAN rocked 3° forward on its toes as one rigid piece (torso and soles tilted alike, at rest): the
+    attitude controller's loops (from the soles) ask for no turn, the seed's (from the vertical) turn the
+    trunk back; its roll loop sends the servos no rate or acceleration, its pitch loop does."""
+    import mujoco
+
+    from poise.control.attitude import ATTITUDE_PITCH, ATTITUDE_ROLL, AttitudeController
+    from poise.robot.info import robot_info
+    from poise.robot.model import RobotModel
+    from poise.robot.registry import load_robot
+    from poise.types import RobotState
+
+    spec = load_robot("coman")
+    info = robot_info(RobotModel(spec, mujoco.MjModel.from_xml_path(str(spec.model_file))), 0.005)
+
+    def state(t: float, pitch: float, roll_rate: float) -> RobotState:
+        return RobotState(
+            time_s=t, com_m=np.array([0.0, 0.0, info.com_height_m]), com_velocity_m_s=np.zeros(3),
+            zmp_m=np.zeros(2), support_polygon_m=info.support_polygon_m,
+            torso_pitch_rad=info.standing_torso_pitch_rad + pitch, torso_roll_rad=info.standing_torso_roll_rad,
+            torso_pitch_rate_rad_s=0.0, torso_roll_rate_rad_s=roll_rate,
+            pelvis_position_m=info.standing_pelvis_m.copy(), pelvis_quat=np.array([1.0, 0.0, 0.0, 0.0]),
+            foot_loads_n=np.full(2, 150.0), sole_positions_m=np.zeros((2, 3)), joint_positions_rad=np.zeros(1),
+            joint_velocities_rad_s=np.zeros(1), support_tilt_rad=np.array([pitch, 0.0]))
+
+    rock = np.radians(3.0)
+    shipped, seed = AttitudeController(), AttitudeController(AttitudeParams(), FIRST_ORDER_ATTITUDE_FOR_TEST)
+    assert shipped.params == ATTITUDE_PITCH and shipped.roll_params == ATTITUDE_ROLL
+    for controller in (shipped, seed):
+        controller.reset(state(0.0, 0.0, 0.0), info)
+    assert abs(shipped.step(state(0.005, rock, 0.0)).torso_pitch_acceleration_rad_s2) < 1e-9
+    assert seed.step(state(0.005, rock, 0.0)).torso_pitch_acceleration_rad_s2 < -0.1  # turning the trunk back
+    turning = shipped.step(state(0.010, 0.0, 0.5))  # the trunk rolling at 0.5 rad/s
+    assert turning.torso_roll_rate_rad_s == 0.0 and turning.torso_roll_acceleration_rad_s2 == 0.0

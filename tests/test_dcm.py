@@ -124,3 +124,23 @@ def test_stays_up_under_the_paper_push_at_the_pelvis() -> None:
     assert abs(metrics["com_final_offset_m"]) < 5e-3
     assert result.infeasible_samples == 0
     assert metrics["torso_pitch_max_deg"] < 4.0  # the torso held upright (open loop: 4.1°)
+
+
+@pytest.mark.parametrize(("zmp_x", "velocity_x", "saturated"), [
+    (0.0, 0.0, False),  # ZMP inside, at rest
+    ("heel", 0.0, False),  # ZMP on the heel but the capture point over the ankle: the ankles still capture it
+    (0.0, -0.5, False),  # capture point behind the heel but the ZMP inside: the ankles still act
+    ("heel", -0.5, True),  # ZMP on the heel and the capture point behind it
+    (math.nan, -0.5, True),  # no ZMP measured (the feet off the ground), capture point behind the heel
+])
+def test_ankles_are_saturated_with_the_zmp_at_the_edge_and_the_capture_point_beyond(
+        zmp_x: float | str, velocity_x: float, saturated: bool) -> None:
+    """Stabilizer.ankles_saturated: the measured ZMP within 5 mm of the standing polygon's edge and the capture
+    point ξ = c + ċ/ω within 1 cm of that edge or beyond (−0.5 m/s at COMAN's ω ≈ 4.5/s puts ξ 11 cm back)."""
+    info = coman_info()
+    controller = DcmStabilizer()
+    controller.reset(lipm_state(0.0, np.zeros(2), np.zeros(2), np.zeros(2)), info)
+    heel = float(info.support_polygon_m[:, 0].min())
+    zmp = np.array([heel + 0.002 if zmp_x == "heel" else zmp_x, 0.0])
+    state = lipm_state(TS, np.zeros(2), np.array([velocity_x, 0.0]), zmp)
+    assert controller.ankles_saturated(state) is saturated
