@@ -39,6 +39,19 @@ def test_a_fall_where_the_open_loop_stood_is_a_harm_and_margins_compare_capaciti
     assert analysis["cases"] == 8
 
 
+def test_settling_counts_the_half_sine_pushes_both_stood_where_the_controller_settled_later() -> None:
+    """Of the pushes both stood, zmp settled 0.2 s after the open loop once and 0.04 s after it once (within the
+    0.05 s tolerance); where either fell, or the push was held, nothing is counted."""
+    settling = {("open-loop", 60): 0.5, ("open-loop", 90): 0.6, ("zmp", 60): 0.7, ("zmp", 90): 0.64}
+    table = rows({"open-loop": {60: False, 90: False, 120: True}, "zmp": {60: False, 90: False, 120: False}})
+    for row in table:
+        row["com_settling_time_s"] = settling.get((row["controller"], row["push_peak_n"]))
+    held = [{**row, "push_shape": "constant", "push_duration_s": 2.0, "com_settling_time_s": 9.0 if
+             row["controller"] == "zmp" else 0.1} for row in table]
+    summary = analyse(table + held)["summary"]["zmp"]
+    assert (summary["settled_slower"], summary["settled_both"]) == (1, 2)
+
+
 def test_a_study_without_the_open_loop_is_refused() -> None:
     """Nothing to compare with: one line saying so."""
     with pytest.raises(NoHarmError, match="open-loop"):

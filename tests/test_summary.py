@@ -46,12 +46,15 @@ def test_readme_states_what_the_committed_no_harm_studies_measured() -> None:
 def test_no_harm_lines_count_each_controllers_harms() -> None:
     from poise.experiments.no_harm import readme_lines
 
-    document = {"robot": "coman", "cases": 4, "summary": {"zmp": {"harms": 0}, "attitude": {"harms": 1}},
+    document = {"robot": "coman", "cases": 4,
+                "summary": {"zmp": {"harms": 0, "settled_slower": 2, "settled_both": 3},
+                            "attitude": {"harms": 1, "settled_slower": 0, "settled_both": 1}},
                 "harms": [{"controller": "attitude", "push": "pelvis, half-sine 0.1 s", "direction_deg": 90.0,
                            "peak_n": 300.0}],
                 "bound_n": {"pelvis, half-sine 0.1 s": {"90": 400.0}}}
     (line,) = readme_lines([document])
     assert "zmp 0, attitude 1 times" in line and "90° 300 N (75% of the bound)" in line
+    assert "later than the open loop's: attitude 0 of 1, zmp 2 of 3." in line
 
 
 def test_readme_states_what_the_committed_studies_measured() -> None:

@@ -8,7 +8,10 @@ For each push point, shape and direction the grid capacity of a run set is
 the largest peak below which every tried peak was survived; a controller's
 *margin* there is its grid capacity over the open loop's. Beside them, what physics allows (:mod:`poise.physics`): the
 capture-point bound for the push's duration at its height, or the force
-held with the CoM over the ankles.
+held with the CoM over the ankles. And the settling: of the impulsive
+(half-sine) cases where both stood, those where the controller's CoM
+settled more than :data:`SETTLING_TOLERANCE_S` later than the open loop's
+(``com_settling_time_s``: within 5 % of each run's own peak deviation).
 
 :func:`no_harm_report` writes ``no_harm.json`` (cases, harms, margins,
 bounds), ``no_harm.md`` (the tables) and ``no_harm.png`` (a panel per
@@ -29,6 +32,7 @@ import numpy as np
 from poise.experiments.plots import _pyplot, save_figure
 from poise.experiments.versus_open_loop import (
     OPEN_LOOP,
+    Case,
     OpenLoopComparisonError,
     pair_with_open_loop,
     push_bounds_n,
@@ -37,7 +41,12 @@ from poise.experiments.versus_open_loop import (
 )
 from poise.io import write_study
 
-__all__ = ["NoHarmError", "OPEN_LOOP", "PushKind", "analyse", "grid_capacity", "no_harm_report", "read_rows"]
+__all__ = ["NoHarmError", "OPEN_LOOP", "PushKind", "SETTLING_TOLERANCE_S", "analyse", "grid_capacity",
+           "no_harm_report", "read_rows"]
+
+#: A controller settles "slower" than the open loop when its settling time is longer by more than this (s):
+#: ten control periods, above the metric's one-period resolution.
+SETTLING_TOLERANCE_S = 0.05
 
 
 class NoHarmError(OpenLoopComparisonError):
@@ -116,13 +125,30 @@ def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
             capacities[kind.label][controller][f"{direction:g}"] = capacity
             if open_capacity > 0.0:
                 margins[controller][kind.label].append(capacity / open_capacity)
+    settling = _settling(paired)
     summary = {c: {"harms": sum(h["controller"] == c for h in harms),
+                   "settled_both": settling.get(c, (0, 0))[0], "settled_slower": settling.get(c, (0, 0))[1],
                    "margin_min": {k: min(v) for k, v in margins[c].items()},
                    "margin_median": {k: float(np.median(v)) for k, v in margins[c].items()}}
                for c in controllers}
     return {"controllers": controllers, "cases": cases, "harms": harms, "summary": summary,
             "grid_capacity_n": {k: dict(v) for k, v in capacities.items()},
             "kinds": sorted({kind.label for kind, _ in table})}
+
+
+def _settling(cases: Sequence[Case]) -> dict[str, tuple[int, int]]:
+    """Per controller: (impulsive cases where both stood and settled, those where it settled slower)."""
+    counts: dict[str, list[int]] = defaultdict(lambda: [0, 0])
+    for case in cases:
+        if case.fell or case.open_loop_fell or case.row["push_shape"] != "half-sine":
+            continue
+        ours, theirs = case.row.get("com_settling_time_s"), case.open_loop.get("com_settling_time_s")
+        if ours is None or theirs is None or not (math.isfinite(float(ours)) and math.isfinite(float(theirs))):
+            continue
+        tally = counts[str(case.row["controller"])]
+        tally[0] += 1
+        tally[1] += float(ours) > float(theirs) + SETTLING_TOLERANCE_S
+    return {c: (both, slower) for c, (both, slower) in counts.items()}
 
 
 def physical_bounds(robot: str, analysis: Mapping[str, object],
@@ -140,15 +166,19 @@ def physical_bounds(robot: str, analysis: Mapping[str, object],
 def markdown(analysis: Mapping[str, object], bounds: Mapping[str, Mapping[str, float]]) -> str:
     """The harm table and the margin table as Markdown."""
     lines = [f"# No harm: {analysis['cases']} cases against the open loop", "",
-             "| controller | harms | " + " | ".join(f"margin {k} (min / median)" for k in analysis["kinds"]) + " |",
-             "|---|---|" + "---|" * len(analysis["kinds"])]
+             "| controller | harms | settled slower | " + " | ".join(f"margin {k} (min / median)"
+                                                           for k in analysis["kinds"]) + " |",
+             "|---|---|---|" + "---|" * len(analysis["kinds"])]
     for controller in analysis["controllers"]:
         s = analysis["summary"][controller]
         cells = [f"{s['margin_min'].get(k, math.nan):.2f} / {s['margin_median'].get(k, math.nan):.2f}"
                  for k in analysis["kinds"]]
-        lines.append(f"| {controller} | {s['harms']} | " + " | ".join(cells) + " |")
+        lines.append(f"| {controller} | {s['harms']} | {s['settled_slower']} of {s['settled_both']} | "
+                     + " | ".join(cells) + " |")
     lines += ["", "Margin: the controller's grid capacity over the open loop's, per direction "
-              "(the largest peak below which every tried peak was survived).", ""]
+              "(the largest peak below which every tried peak was survived). Settled slower: of the half-sine "
+              f"pushes both stood, those where its CoM settled more than {SETTLING_TOLERANCE_S:g} s after the open "
+              "loop's (each within 5 % of its own peak deviation).", ""]
     if analysis["harms"]:
         lines += ["## Where a controller fell and the open loop stood", "",
                   "| controller | push | direction (°) | peak (N) | bound (N) |", "|---|---|---|---|---|"]
@@ -231,7 +261,11 @@ def readme_lines(documents: Sequence[Mapping[str, object]]) -> list[str]:
                           f"({h['peak_n'] / _bound(document, h):.0%} of the bound)"
                           for h in sorted(document["harms"], key=lambda h: (h["controller"], h["peak_n"]))
                           if h["controller"] != "compliant")
+        slower = ", ".join(f"{c} {summary[c]['settled_slower']} of {summary[c]['settled_both']}"
+                           for c in sorted(summary, key=lambda c: (summary[c]["settled_slower"], c)))
         lines.append(f"On {document['robot']}, in {document['cases']} runs set against the open loop's on the same "
                      f"push, controllers fell where the open loop stood: {counts} times"
-                     + (f"; besides the compliant stabilizer's: {harms}" if harms else "") + ".")
+                     + (f"; besides the compliant stabilizer's: {harms}" if harms else "") + ". After the half-sine "
+                     f"pushes both stood, the CoM settled more than {SETTLING_TOLERANCE_S:g} s later than the open "
+                     f"loop's: {slower}.")
     return lines

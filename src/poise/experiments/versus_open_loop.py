@@ -69,11 +69,15 @@ class Case:
     """A controller's run and the open loop's outcome on the same push and condition."""
 
     row: Mapping[str, object]
-    open_loop_fell: bool
+    open_loop: Mapping[str, object]
 
     @property
     def fell(self) -> bool:
         return bool(self.row["fell"])
+
+    @property
+    def open_loop_fell(self) -> bool:
+        return bool(self.open_loop["fell"])
 
     @property
     def harm(self) -> bool:
@@ -98,7 +102,7 @@ def pair_with_open_loop(rows: Sequence[Mapping[str, object]]) -> tuple[list[Case
     """
     columns = shared_columns(rows)
     key = lambda row: tuple(row.get(c) for c in columns)  # noqa: E731
-    reference = {key(r): bool(r["fell"]) for r in rows if r["controller"] == OPEN_LOOP}
+    reference = {key(r): r for r in rows if r["controller"] == OPEN_LOOP}
     if not reference:
         raise OpenLoopComparisonError("the rows have no open-loop runs to compare with")
     cases, unmatched = [], 0
