@@ -212,19 +212,21 @@ def _view(outcome) -> None:  # type: ignore[no-untyped-def]
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from poise.experiments.reproduce import clear_outputs, plan, run_all, write_outputs
+    from poise.experiments.reproduce import clear_outputs, plan, run_all, task_count, write_outputs
     from poise.io import check_output_dir
 
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers: must be at least 1 (got {args.workers})")
+    if args.baselines and args.quick:
+        raise UsageError("--baselines: only a full run maps the capacity (drop --quick)")
     out = check_output_dir(args.out)
     if args.video:
         _require_video()
     clear_outputs(out)  # an interrupted run must not leave an old report looking current
     runs = len({s.model_dump_json() for _, _, s in plan(args.quick)})
-    progress = _Progress("reproduce", runs, "task")
+    progress = _Progress("reproduce", task_count(args.quick, args.baselines), "task")
     try:
-        reproduction = run_all(quick=args.quick, workers=args.workers, progress=progress)
+        reproduction = run_all(quick=args.quick, workers=args.workers, progress=progress, baselines=args.baselines)
     finally:
         progress.close()
     written = write_outputs(reproduction, out, quick=args.quick, video=args.video)
@@ -369,6 +371,10 @@ def build_parser() -> argparse.ArgumentParser:
     reproduce.add_argument("--quick", action="store_true", help="the paper's figures only, 3.5 s each (a smoke run)")
     reproduce.add_argument("--workers", type=int, help="processes (default: one per core)")
     reproduce.add_argument("--video", action="store_true", help="also write MP4s of Fig. 5 (needs the 'video' extra)")
+    reproduce.add_argument("--baselines", action="store_true",
+                           help="also map the capacity and held pushes of dcm and the predictive-sampling planner "
+                                "(an offline baseline at ~0.1x real time: about half an hour more on 2 cores; "
+                                "not with --quick)")
     reproduce.set_defaults(handler=_cmd_reproduce)
 
     from poise.experiments.sweep.cli import add_parser as add_sweep_parser

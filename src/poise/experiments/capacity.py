@@ -228,11 +228,21 @@ def _task(args: tuple[str, str, float, CapacitySettings]) -> float:
     return direction_capacity(*args)
 
 
-def capacity_map(robot: str, controllers: list[str], directions: int, settings: CapacitySettings,
-                 workers: int | None = None, progress: Callable[[int, int], None] | None = None) -> dict[str, object]:
-    """Every controller's capacity in ``directions`` evenly spaced directions, with the physical bounds."""
-    directions_deg = np.arange(directions) * 360.0 / directions
-    tasks = [(robot, c, float(d), settings) for c in controllers for d in directions_deg]
+def _directions_deg(directions: int) -> FloatArray:
+    return np.arange(directions) * 360.0 / directions
+
+
+def capacity_maps(robot: str, controllers: list[str], requests: list[tuple[int, CapacitySettings]],
+                  workers: int | None = None,
+                  progress: Callable[[int, int], None] | None = None) -> list[dict[str, object]]:
+    """One capacity map per ``(directions, settings)`` request, every map's trials in one pool of processes.
+
+    A slow controller's bisections of different maps then run side by side
+    instead of one map after the other. ``progress(done, total)`` counts the
+    (controller, direction) bisections of all the maps together.
+    """
+    tasks = [(robot, c, float(d), settings) for directions, settings in requests
+             for c in controllers for d in _directions_deg(directions)]
     workers = workers or min(len(tasks), os.cpu_count() or 1)
     if workers <= 1:
         values = []
@@ -247,6 +257,24 @@ def capacity_map(robot: str, controllers: list[str], directions: int, settings: 
                 values.append(value)
                 if progress:
                     progress(i + 1, len(tasks))
+    maps, start = [], 0
+    for directions, settings in requests:
+        count = len(controllers) * directions
+        maps.append(_map_document(robot, controllers, directions, settings, values[start:start + count]))
+        start += count
+    return maps
+
+
+def capacity_map(robot: str, controllers: list[str], directions: int, settings: CapacitySettings,
+                 workers: int | None = None, progress: Callable[[int, int], None] | None = None) -> dict[str, object]:
+    """Every controller's capacity in ``directions`` evenly spaced directions, with the physical bounds."""
+    return capacity_maps(robot, controllers, [(directions, settings)], workers, progress)[0]
+
+
+def _map_document(robot: str, controllers: list[str], directions: int, settings: CapacitySettings,
+                  values: list[float]) -> dict[str, object]:
+    """A map's JSON from its bisections' ``values``, controller by controller, direction by direction."""
+    directions_deg = _directions_deg(directions)
     per_controller = {c: values[k * directions:(k + 1) * directions] for k, c in enumerate(controllers)}
     geometry = support_geometry(robot, settings.body)
     result: dict[str, object] = {

@@ -156,6 +156,24 @@ def _limits_table(reproduction) -> str:  # type: ignore[no-untyped-def]
             "<th>ankle bound m·ω·d (N·s)</th><th>share of the bound</th></tr>" + "".join(rows) + "</table>")
 
 
+def _cost_section(cost: dict, period_s: float) -> str:
+    """Each capacity controller's cost per tick (``results.json``'s ``cost_per_tick``), and which of them are
+    offline baselines here: those whose mean cost exceeds the control period ``period_s``."""
+    controllers = cost["controllers"]
+    rows = "".join(f"<tr><td>{html.escape(name)}</td><td class=num>{c['mean_us'] / 1000:.3g}</td>"
+                   f"<td class=num>{c['median_us'] / 1000:.3g}</td><td class=num>{c['max_us'] / 1000:.3g}</td>"
+                   f"<td class=num>{c['real_time_factor']:.2g}×</td></tr>" for name, c in controllers.items())
+    slow = [name for name, c in controllers.items() if c["mean_us"] > period_s * 1e6]
+    offline = (f"<p>{html.escape(', '.join(slow))}: more than the {period_s * 1000:g} ms control period per tick, "
+               "so the simulator waits for it: an <b>offline baseline</b> at this rate, not a controller this "
+               "machine could run on the robot (README, “A whole-body baseline: predictive sampling”).</p>"
+               if slow else "")
+    return ("<h2>Beyond the paper: the cost per tick</h2>"
+            f"<p>The controller's wall time per control period, in ms, measured on {html.escape(cost['run'])}.</p>"
+            "<table><tr><th>controller</th><th>mean</th><th>median</th><th>longest</th><th>speed (× real time)</th>"
+            f"</tr>{rows}</table>" + offline)
+
+
 def _parameters() -> str:
     blocks = []
     for cls in (ZmpParams, AttitudeParams, EstimatorParams, IkParams, WrenchLimits, Limits):
@@ -275,12 +293,14 @@ def write_report(reproduction, document: dict[str, object], out_dir: Path, quick
                      f"({first['push']['ramp_s'] * 1000:g} ms ramps), bisected to {first['tolerance_n']:g} N, beside "
                      "what the feet allow a still CoM (m·g·d/h). <code>poise capacity --profile constant</code> "
                      f"maps every direction.</p><table><tr><th>controller</th>{heads}</tr>{rows}{bound_rows}</table>")
+    info = next(iter(reproduction.outcomes.values())).result.info
+    if "cost_per_tick" in document:
+        parts.append(_cost_section(document["cost_per_tick"], info.ts))
     parts.append("<p>Robustness studies run as sweeps: <code>poise sweep robustness --out DIR --figures</code> "
                  "(model mismatch, the SVD extension on and off) and <code>poise sweep sensing</code> "
                  "(sensor noise and delay).</p>")
 
     parts.append("<h2>Model and controller parameters</h2>")
-    info = next(iter(reproduction.outcomes.values())).result.info
     parts.append(f"<p>COMAN: {info.mass_kg:.2f} kg, CoM {info.com_height_m:.3f} m above the soles, three-mass "
                  f"model U_B = {info.upper_body_mass_kg:.2f} kg, L_B = {info.leg_mass_kg:.2f} kg; support polygon "
                  f"x ∈ [{info.support_polygon_m[:, 0].min():.3f}, {info.support_polygon_m[:, 0].max():.3f}] m, "

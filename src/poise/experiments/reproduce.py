@@ -3,7 +3,13 @@
 The plan is the list of figures of :mod:`poise.experiments.paper`; each
 figure runs one shipped scenario with a set of controllers. Runs are independent and spread over processes; the
 results are deterministic (the same command gives the same results.json,
-apart from timings, which are kept out of it).
+apart from timings: the runs' are kept out of it, and its one timing, a full
+run's ``cost_per_tick``, is measured on dedicated runs, :func:`tick_cost`).
+
+A full run also maps the push-recovery capacity of :data:`CAPACITY_CONTROLLERS`
+(with ``baselines``, of :data:`BASELINE_CONTROLLERS` too): the impulse in
+:data:`CAPACITY_DIRECTIONS` directions at the neck and the force held at each
+of :data:`HELD_PUSH_POINTS`, then each controller's cost per tick.
 """
 
 from __future__ import annotations
@@ -18,10 +24,12 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from poise.config import Scenario, build_scenario
 from poise.validation import load_yaml
 from poise.control.registry import CONTROLLERS
-from poise.experiments.capacity import CapacitySettings, capacity_map
+from poise.experiments.capacity import CapacitySettings, capacity_maps
 from poise.experiments.figures import figure_files
 from poise.experiments.metrics import TIMING_METRICS
 from poise.experiments.paper import FIGURES, OFFSET_THRESHOLD_M, PAPER_NUMBERS, STIFF_SUFFIX, PaperNumber
@@ -48,9 +56,14 @@ def load_scenario(name: str, **overrides: object) -> Scenario:
 
 #: The capacity map of the full reproduction: these controllers, this many directions.
 CAPACITY_CONTROLLERS = ("integrated", "zmp", "open-loop")
+#: What ``baselines`` adds to the capacity map and the held pushes: the DCM stabilizer and the whole-body
+#: planner, an offline baseline at ~0.1× real time on 2 cores (about half an hour more).
+BASELINE_CONTROLLERS = ("dcm", "predictive-sampling")
 CAPACITY_DIRECTIONS = 8
 #: The held pushes of the full reproduction: the largest constant force held 2 s forward at these points.
 HELD_PUSH_POINTS = ("neck", "pelvis")
+#: Simulated time of the unpushed standing run that measures each capacity controller's cost per tick (s).
+TICK_COST_RUN_S = 1.0
 
 
 @dataclass
@@ -61,6 +74,7 @@ class Reproduction:
     wall_time_s: float = 0.0
     capacity: dict | None = None
     held: dict[str, dict] = field(default_factory=dict)
+    tick_cost: dict[str, dict[str, float]] = field(default_factory=dict)
 
     def metric(self, figure: str, controller: str, name: str) -> object:
         """A metric of one run."""
@@ -83,23 +97,64 @@ def plan(quick: bool) -> list[tuple[str, str, Scenario]]:
     return runs
 
 
+def capacity_controllers(baselines: bool) -> tuple[str, ...]:
+    """The controllers of a full run's capacity map, held pushes and cost per tick."""
+    return CAPACITY_CONTROLLERS + (BASELINE_CONTROLLERS if baselines else ())
+
+
+def capacity_requests() -> list[tuple[int, CapacitySettings]]:
+    """A full run's capacity maps: the impulse at the neck, then a held push at each of :data:`HELD_PUSH_POINTS`."""
+    return [(CAPACITY_DIRECTIONS, CapacitySettings())] + [
+        (1, CapacitySettings(profile="constant", body=body)) for body in HELD_PUSH_POINTS]
+
+
+def task_count(quick: bool, baselines: bool = False) -> int:
+    """What ``progress`` of :func:`run_all` counts to: the distinct runs, then (full runs) per capacity
+    controller its bisections (a direction of a map each) and its cost-per-tick run."""
+    runs = len({scenario.model_dump_json() for _, _, scenario in plan(quick)})
+    if quick:
+        return runs
+    per_controller = sum(directions for directions, _ in capacity_requests()) + 1
+    return runs + len(capacity_controllers(baselines)) * per_controller
+
+
+def tick_cost(controller: str) -> dict[str, float]:
+    """``controller``'s wall time per control period on COMAN standing unpushed :data:`TICK_COST_RUN_S`.
+
+    The mean, the median and the longest (µs) of the log's ``controller_us``,
+    and the run's speed (× real time). The mean is what a period costs on
+    average; for a planner that plans every second period the median falls
+    between the periods that plan and those that do not, and the longest is a plan's.
+    """
+    outcome = run(build_scenario({"robot": "coman", "controller": controller, "duration_s": TICK_COST_RUN_S},
+                                 "cost per tick"))
+    return {"mean_us": float(np.mean(outcome.log["controller_us"])),
+            "median_us": float(outcome.metrics["controller_time_median_us"]),
+            "max_us": float(outcome.metrics["controller_time_max_us"]),
+            "real_time_factor": float(outcome.metrics["real_time_factor"])}
+
+
 def _run(scenario: Scenario) -> RunOutcome:
     return run(scenario)
 
 
 def run_all(quick: bool = False, workers: int | None = None,
-            progress: Callable[[int, int], None] | None = None) -> Reproduction:
+            progress: Callable[[int, int], None] | None = None, baselines: bool = False) -> Reproduction:
     """Run the plan, the same scenario only once whatever the figures that share it.
 
     ``progress(done, total)`` counts the runs, then (full runs) the capacity
-    map's directions after them: one count from 1 to the total of both.
+    maps' bisections and the cost-per-tick runs after them: one count from 1
+    to :func:`task_count`. ``baselines`` adds :data:`BASELINE_CONTROLLERS` to a
+    full run's capacity controllers (a quick run has none: ValueError).
     """
+    if quick and baselines:
+        raise ValueError("baselines: only a full run maps the capacity (not a quick one)")
     runs = plan(quick)
     unique: dict[str, Scenario] = {}
     for _, _, scenario in runs:
         unique.setdefault(scenario.model_dump_json(), scenario)
     keys = list(unique)
-    total = len(keys) + (0 if quick else len(CAPACITY_CONTROLLERS) * (CAPACITY_DIRECTIONS + len(HELD_PUSH_POINTS)))
+    total = task_count(quick, baselines)
     workers = workers or min(len(keys), os.cpu_count() or 1)
     started = time.perf_counter()
     results: dict[str, RunOutcome] = {}
@@ -127,13 +182,14 @@ def run_all(quick: bool = False, workers: int | None = None,
             if progress:
                 progress(finished + done, total)
 
-        reproduction.capacity = capacity_map("coman", list(CAPACITY_CONTROLLERS), CAPACITY_DIRECTIONS,
-                                             CapacitySettings(), workers, after)
-        finished += len(CAPACITY_CONTROLLERS) * CAPACITY_DIRECTIONS
-        for body in HELD_PUSH_POINTS:
-            reproduction.held[body] = capacity_map("coman", list(CAPACITY_CONTROLLERS), 1,
-                                                   CapacitySettings(profile="constant", body=body), workers, after)
-            finished += len(CAPACITY_CONTROLLERS)
+        controllers = list(capacity_controllers(baselines))
+        impulse, *held = capacity_maps("coman", controllers, capacity_requests(), workers, after)
+        reproduction.capacity = impulse
+        reproduction.held = dict(zip(HELD_PUSH_POINTS, held))
+        finished = total - len(controllers)
+        for i, controller in enumerate(controllers):  # one at a time: no other run competes for the cores
+            reproduction.tick_cost[controller] = tick_cost(controller)
+            after(i + 1, total)
     reproduction.wall_time_s = time.perf_counter() - started
     return reproduction
 
@@ -213,6 +269,10 @@ def results_document(reproduction: Reproduction, quick: bool) -> dict[str, objec
         document["capacity"] = reproduction.capacity
     if reproduction.held:
         document["held_push"] = reproduction.held
+    if reproduction.tick_cost:
+        document["cost_per_tick"] = {"run": f"COMAN standing unpushed {TICK_COST_RUN_S:g} s, series-elastic, "
+                                            "one run at a time; wall time, which varies with the machine and its load",
+                                     "controllers": reproduction.tick_cost}
     return json_ready(document)  # type: ignore[return-value]
 
 
