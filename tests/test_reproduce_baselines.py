@@ -94,6 +94,7 @@ def test_report_and_results_carry_the_cost_per_tick(tmp_path: Path) -> None:
     assert "<tr><td>dcm</td><td class=num>0.2</td>" in section
     assert "predictive-sampling: more than the 5 ms control period" in section and "offline baseline" in section
     assert "<td>predictive-sampling</td><td class=num>10.0</td>" in report  # its capacity beside the others'
+    assert "reproduce --baselines</code> adds" not in report
 
 
 def test_a_quick_run_has_no_cost_per_tick() -> None:
@@ -105,3 +106,12 @@ def test_baselines_with_quick_is_one_line(tmp_path: Path) -> None:
                              "--out", str(tmp_path)], capture_output=True, text=True)
     assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1
     assert "--baselines" in result.stderr
+
+
+def test_a_report_without_the_baselines_names_the_flag(tmp_path: Path) -> None:
+    reproduction = _synthetic(tmp_path)
+    for name in BASELINE_CONTROLLERS:
+        del reproduction.capacity["controllers"][name]
+    report = write_report(reproduction, results_document(reproduction, quick=False), tmp_path, quick=False,
+                          files=[]).read_text()
+    assert "<code>poise reproduce --baselines</code> adds dcm" in report

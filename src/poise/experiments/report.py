@@ -271,10 +271,12 @@ def write_report(reproduction, document: dict[str, object], out_dir: Path, quick
             for name, values in data["controllers"].items())
         bounds = "".join(f"<td class=num>{v:.1f}</td>" for v in data["ankle_bound_at_push_height_ns"])
         heads = "".join(f"<th>{d:g}°</th>" for d in data["directions_deg"])
+        extra = "; <code>poise reproduce --baselines</code> adds dcm and the predictive-sampling planner"
         parts.append("<h2>Beyond the paper: push-recovery capacity</h2>"
                      f"<p>The largest half-sine push of {data['push']['duration_s']:g} s at the neck each controller "
                      f"survives, bisected to {data['tolerance_ns']:g} N·s in {len(data['directions_deg'])} directions "
-                     "(0° forward, 90° to the left), in N·s. <code>poise capacity</code> draws finer maps.</p>"
+                     "(0° forward, 90° to the left), in N·s. <code>poise capacity</code> draws finer maps"
+                     f"{'' if 'predictive-sampling' in data['controllers'] else extra}.</p>"
                      f"<table><tr><th>controller</th>{heads}</tr>{rows}"
                      f"<tr><td><i>ankle bound at the push's height</i></td>{bounds}</tr></table>" + _image(capacity))
     if reproduction.held:

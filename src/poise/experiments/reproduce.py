@@ -3,8 +3,9 @@
 The plan is the list of figures of :mod:`poise.experiments.paper`; each
 figure runs one shipped scenario with a set of controllers. Runs are independent and spread over processes; the
 results are deterministic (the same command gives the same results.json,
-apart from timings: the runs' are kept out of it, and its one timing, a full
-run's ``cost_per_tick``, is measured on dedicated runs, :func:`tick_cost`).
+apart from timings: the runs' are kept out of it; a full run's
+``cost_per_tick``, measured on runs of its own by :func:`tick_cost`, is the one
+part that varies).
 
 A full run also maps the push-recovery capacity of :data:`CAPACITY_CONTROLLERS`
 (with ``baselines``, of :data:`BASELINE_CONTROLLERS` too): the impulse in
