@@ -1,4 +1,4 @@
-"""Shared helpers of the simulation tests: one place that runs a scenario."""
+"""Shared helpers of the simulation tests: one place that runs a scenario, one that gives COMAN's RobotInfo."""
 
 from __future__ import annotations
 
@@ -6,7 +6,16 @@ from functools import lru_cache
 
 from poise.config import build_scenario
 from poise.loop import RunOutcome
+from poise.robot.info import standing_info
+from poise.robot.registry import load_robot
+from poise.types import RobotInfo
 import poise
+
+
+@lru_cache(maxsize=None)
+def coman_info(ts: float = 0.005) -> RobotInfo:
+    """COMAN's standing RobotInfo at the control period ``ts`` (s), as the pipeline makes it."""
+    return standing_info(load_robot("coman"), ts)
 
 
 def scenario_fields(controller: str = "open-loop", duration_s: float = 3.0, **extra: object) -> dict:

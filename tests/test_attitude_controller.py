@@ -4,11 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim_helpers import PAPER_PUSH, run
+from sim_helpers import PAPER_PUSH, coman_info, run
 
-from poise.control.attitude import FIRST_ORDER_ATTITUDE as FIRST_ORDER_ATTITUDE_FOR_TEST
-from poise.control.attitude import AttitudeAxis, AttitudeParams
+from poise.control.attitude import (
+    ATTITUDE_PITCH,
+    ATTITUDE_ROLL,
+    FIRST_ORDER_ATTITUDE,
+    AttitudeAxis,
+    AttitudeController,
+    AttitudeParams,
+)
 from poise.models import double_integrator_model
+from poise.types import RobotState
 
 
 def test_returns_a_double_integrator_to_zero_without_overshoot() -> None:
@@ -43,16 +50,7 @@ def test_from_soles_a_body_rocking_as_one_piece_is_no_error_and_the_roll_loop_fe
     """COMAN rocked 3° forward on its toes as one rigid piece (torso and soles tilted alike, at rest): the
     attitude controller's loops (from the soles) ask for no turn, the seed's (from the vertical) turn the
     trunk back; its roll loop sends the servos no rate or acceleration, its pitch loop does."""
-    import mujoco
-
-    from poise.control.attitude import ATTITUDE_PITCH, ATTITUDE_ROLL, AttitudeController
-    from poise.robot.info import robot_info
-    from poise.robot.model import RobotModel
-    from poise.robot.registry import load_robot
-    from poise.types import RobotState
-
-    spec = load_robot("coman")
-    info = robot_info(RobotModel(spec, mujoco.MjModel.from_xml_path(str(spec.model_file))), 0.005)
+    info = coman_info()
 
     def state(t: float, pitch: float, roll_rate: float) -> RobotState:
         return RobotState(
@@ -65,7 +63,7 @@ def test_from_soles_a_body_rocking_as_one_piece_is_no_error_and_the_roll_loop_fe
             joint_velocities_rad_s=np.zeros(1), support_tilt_rad=np.array([pitch, 0.0]))
 
     rock = np.radians(3.0)
-    shipped, seed = AttitudeController(), AttitudeController(AttitudeParams(), FIRST_ORDER_ATTITUDE_FOR_TEST)
+    shipped, seed = AttitudeController(), AttitudeController(AttitudeParams(), FIRST_ORDER_ATTITUDE)
     assert shipped.params == ATTITUDE_PITCH and shipped.roll_params == ATTITUDE_ROLL
     for controller in (shipped, seed):
         controller.reset(state(0.0, 0.0, 0.0), info)

@@ -3,31 +3,20 @@
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
-import mujoco
 import numpy as np
 import pytest
 
 from poise.config import build_scenario
 from poise.physics import GRAVITY_M_S2
-from poise.types import RobotInfo, RobotState
+from poise.types import RobotState
 from poise.control.compliant import CompliantParams, CompliantStabilizer, held_force_share, standing_load_factor
-from poise.robot.info import robot_info
-from poise.robot.model import RobotModel
 from poise.loop import run
-from poise.robot.registry import load_robot
+from sim_helpers import coman_info
 
 TS = 0.005
 #: A support polygon far wider than any ZMP here, so the clipping to the soles stays out of the way (m).
 WIDE = np.array([[-10.0, -10.0], [10.0, -10.0], [10.0, 10.0], [-10.0, 10.0]])
-
-
-@lru_cache(maxsize=1)
-def coman_info() -> RobotInfo:
-    """COMAN's RobotInfo at 5 ms."""
-    spec = load_robot("coman")
-    return robot_info(RobotModel(spec, mujoco.MjModel.from_xml_path(str(spec.model_file))), TS)
 
 
 def synthetic_state(t: float, zmp: tuple[float, float], loads: tuple[float, float],

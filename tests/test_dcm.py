@@ -4,31 +4,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from functools import lru_cache
 
-import mujoco
 import numpy as np
 import pytest
 
 from poise.config import build_scenario
 from poise.physics import GRAVITY_M_S2
-from poise.types import RobotInfo, RobotState
+from poise.types import RobotState
 from poise.control.dcm import DcmParams, DcmStabilizer
 from poise.experiments.metrics import compute_metrics
 from poise.models import next_reference
-from poise.robot.info import robot_info
-from poise.robot.model import RobotModel
 from poise.loop import run
-from poise.robot.registry import load_robot
+from sim_helpers import coman_info
 
 TS = 0.005
-
-
-@lru_cache(maxsize=1)
-def coman_info() -> RobotInfo:
-    """COMAN's RobotInfo at 5 ms."""
-    spec = load_robot("coman")
-    return robot_info(RobotModel(spec, mujoco.MjModel.from_xml_path(str(spec.model_file))), TS)
 
 
 def lipm_state(t: float, com: np.ndarray, velocity: np.ndarray, zmp: np.ndarray) -> RobotState:

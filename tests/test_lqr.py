@@ -3,32 +3,21 @@
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
-import mujoco
 import numpy as np
 import pytest
 from scipy.linalg import solve_discrete_are
 
 from poise.config import build_scenario
 from poise.physics import GRAVITY_M_S2
-from poise.types import RobotInfo, RobotState
+from poise.types import RobotState
 from poise.control.lqr import LqrParams, LqrStabilizer, RiccatiNotConverged, discrete_lqr
 from poise.experiments.metrics import compute_metrics
 from poise.models import next_reference
-from poise.robot.info import robot_info
-from poise.robot.model import RobotModel
 from poise.loop import run
-from poise.robot.registry import load_robot
+from sim_helpers import coman_info
 
 TS = 0.005
-
-
-@lru_cache(maxsize=1)
-def coman_info() -> RobotInfo:
-    """COMAN's RobotInfo at 5 ms."""
-    spec = load_robot("coman")
-    return robot_info(RobotModel(spec, mujoco.MjModel.from_xml_path(str(spec.model_file))), TS)
 
 
 def com_state(com: tuple[float, float], velocity: tuple[float, float]) -> RobotState:

@@ -71,16 +71,11 @@ def test_readme_states_the_compliant_laws_held_push_share_as_predicted_and_measu
     """The README's shares: held_force_share's prediction and the committed capacity's ratios, to 2 decimals."""
     import re
 
-    import mujoco
+    from sim_helpers import coman_info
 
     from poise.control.compliant import CompliantParams, held_force_share
-    from poise.robot.info import robot_info
-    from poise.robot.model import RobotModel
-    from poise.robot.registry import load_robot
 
-    spec = load_robot("coman")
-    info = robot_info(RobotModel(spec, mujoco.MjModel.from_xml_path(str(spec.model_file))), 0.005)
-    predicted_x, predicted_y = held_force_share(CompliantParams(), info)
+    predicted_x, predicted_y = held_force_share(CompliantParams(), coman_info())
     capacity = json.loads((ROOT / "docs" / "capacity" / "coman-held-pelvis-compliant.json").read_text())
     assert capacity["directions_deg"] == [0.0, 90.0, 180.0, 270.0] and capacity["push"]["body"] == "pelvis"
     ours, theirs = capacity["controllers"]["compliant"], capacity["controllers"]["open-loop"]

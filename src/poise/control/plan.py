@@ -46,7 +46,8 @@ class ReferencePlan:
         ts: control period (s), > 0.
         max_lead: the largest |x_p − x_ref(measured)| kept, in the axis' unit (> 0; inf for no limit).
         saturated_time_constant_s: τ for the steps its caller marks ``saturated``
-            (a stabilizer: while the measured ZMP is at the feet's edge), ≥ 0;
+            (a stabilizer: while its ankles are saturated,
+            :meth:`~poise.control.base.Stabilizer.ankles_saturated`), ≥ 0;
             None: τ always.
     """
 

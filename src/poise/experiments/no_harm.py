@@ -126,8 +126,7 @@ def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
             if open_capacity > 0.0:
                 margins[controller][kind.label].append(capacity / open_capacity)
     settling = _settling(paired)
-    summary = {c: {"harms": sum(h["controller"] == c for h in harms),
-                   "settled_both": settling.get(c, (0, 0))[0], "settled_slower": settling.get(c, (0, 0))[1],
+    summary = {c: {"harms": sum(h["controller"] == c for h in harms), **settling[c],
                    "margin_min": {k: min(v) for k, v in margins[c].items()},
                    "margin_median": {k: float(np.median(v)) for k, v in margins[c].items()}}
                for c in controllers}
@@ -136,9 +135,10 @@ def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
             "kinds": sorted({kind.label for kind, _ in table})}
 
 
-def _settling(cases: Sequence[Case]) -> dict[str, tuple[int, int]]:
-    """Per controller: (impulsive cases where both stood and settled, those where it settled slower)."""
-    counts: dict[str, list[int]] = defaultdict(lambda: [0, 0])
+def _settling(cases: Sequence[Case]) -> defaultdict[str, dict[str, int]]:
+    """Per controller: ``settled_both``, the impulsive cases where both stood and settled, and
+    ``settled_slower``, those where it settled more than :data:`SETTLING_TOLERANCE_S` later."""
+    counts: defaultdict[str, dict[str, int]] = defaultdict(lambda: {"settled_both": 0, "settled_slower": 0})
     for case in cases:
         if case.fell or case.open_loop_fell or case.row["push_shape"] != "half-sine":
             continue
@@ -146,9 +146,9 @@ def _settling(cases: Sequence[Case]) -> dict[str, tuple[int, int]]:
         if ours is None or theirs is None or not (math.isfinite(float(ours)) and math.isfinite(float(theirs))):
             continue
         tally = counts[str(case.row["controller"])]
-        tally[0] += 1
-        tally[1] += float(ours) > float(theirs) + SETTLING_TOLERANCE_S
-    return {c: (both, slower) for c, (both, slower) in counts.items()}
+        tally["settled_both"] += 1
+        tally["settled_slower"] += float(ours) > float(theirs) + SETTLING_TOLERANCE_S
+    return counts
 
 
 def physical_bounds(robot: str, analysis: Mapping[str, object],
