@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from sim_helpers import PAPER_PUSH, coman_info, run
@@ -38,12 +40,45 @@ def test_returns_a_double_integrator_to_zero_without_overshoot() -> None:
 
 
 def test_stays_up_under_the_paper_push_at_the_neck() -> None:
-    """180 N half sine at the neck: the trunk turns forward, then comes back upright."""
+    """180 N half sine at the neck: the trunk turns forward, then comes back upright, the CoM settled within
+    1.5 s (issue 9; 2.1 s with the unbounded trunk's slower return, which the faster one's braking toppled)."""
     outcome = run("attitude", duration_s=5.0, push={**PAPER_PUSH, "at_s": 1.5})
     log = outcome.result.log
     assert not outcome.result.fell
     assert outcome.metrics["torso_pitch_max_deg"] > 2.0
     assert abs(np.degrees(log["torso_pitch_true_rad"][-1] - log["torso_pitch_true_rad"][0])) < 1.0
+    assert outcome.metrics["com_settling_time_s"] < 1.5
+
+
+def test_the_trunk_is_not_braked_over_the_toes_unless_the_feet_rock_sideways() -> None:
+    """The trunk 10° forward of the soles and still turning forward at 2 rad/s, the measured ZMP at the toes'
+    edge: braking it (a backward angular acceleration) would push the ZMP over the edge, so the shipped pitch
+    loop does not brake, while the same loop without the ZMP bound does; with the ZMP also at a side edge
+    (a foot rocking sideways) the bound is lifted and it brakes."""
+    info = coman_info()
+    toes = float(info.support_polygon_m[:, 0].max())
+    side = float(info.support_polygon_m[:, 1].max())
+
+    def state(t: float, zmp: tuple[float, float], pitch: float = 0.0, rate: float = 0.0) -> RobotState:
+        return RobotState(
+            time_s=t, com_m=np.array([0.0, 0.0, info.com_height_m]), com_velocity_m_s=np.zeros(3),
+            zmp_m=np.array(zmp), support_polygon_m=info.support_polygon_m,
+            torso_pitch_rad=info.standing_torso_pitch_rad + pitch, torso_roll_rad=info.standing_torso_roll_rad,
+            torso_pitch_rate_rad_s=rate, torso_roll_rate_rad_s=0.0,
+            pelvis_position_m=info.standing_pelvis_m.copy(), pelvis_quat=np.array([1.0, 0.0, 0.0, 0.0]),
+            foot_loads_n=np.full(2, 150.0), sole_positions_m=np.zeros((2, 3)), joint_positions_rad=np.zeros(1),
+            joint_velocities_rad_s=np.zeros(1), support_tilt_rad=np.zeros(2))
+
+    def pitch_acceleration(params: AttitudeParams, zmp: tuple[float, float]) -> float:
+        controller = AttitudeController(params, ATTITUDE_ROLL)
+        controller.reset(state(0.0, (0.0, 0.0)), info)
+        return controller.step(state(0.005, zmp, np.radians(10.0), 2.0)).torso_pitch_acceleration_rad_s2
+
+    assert ATTITUDE_PITCH.zmp_bound
+    unbounded = replace(ATTITUDE_PITCH, zmp_bound=False)
+    assert pitch_acceleration(unbounded, (toes, 0.0)) < -1.0  # braking
+    assert pitch_acceleration(ATTITUDE_PITCH, (toes, 0.0)) >= -1e-9
+    assert pitch_acceleration(ATTITUDE_PITCH, (toes, side - 0.005)) == pitch_acceleration(unbounded, (toes, side - 0.005))
 
 
 def test_from_soles_a_body_rocking_as_one_piece_is_no_error_and_the_roll_loop_feeds_nothing_forward() -> None:

@@ -10,6 +10,7 @@ import pytest
 
 from sim_helpers import run
 
+from poise.experiments.no_harm import SETTLING_TOLERANCE_S
 from poise.robot.robot_data import RobotDataMissing, example_robot_data_dir
 
 #: (controller, push): the push the open loop survives and the controller once fell under.
@@ -27,6 +28,8 @@ CASES = [
     ("attitude", {"peak_n": 50.0, "duration_s": 2.0, "shape": "constant", "at_s": 1.0, "body": "pelvis"}),
     # the trunk straightened against a sideways rock (angle from the vertical), the roll loop's feed-forward
     ("attitude", {"peak_n": 300.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 90.0}),
+    # the trunk left to turn on (its ZMP bound) while the feet rocked on their outer edges
+    ("attitude", {"peak_n": 450.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 45.0}),
 ]
 
 
@@ -81,3 +84,15 @@ def test_lateral_settling_after_a_sideways_push() -> None:
     outcome = run("integrated", duration_s=4.5, push=push)
     assert not outcome.result.fell
     assert outcome.metrics["com_settling_time_s"] < 1.5
+
+
+@pytest.mark.parametrize("push", [{"peak_n": 150.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"},
+                                  {"peak_n": 250.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis"}],
+                         ids=["neck-150N", "pelvis-250N"])
+def test_the_attitude_controller_settles_forward_no_slower_than_standing_still(push: dict) -> None:
+    """Forward pushes the standing posture survives: the attitude controller's CoM settles no later than the open
+    loop's (the no-harm study's 0.05 s tolerance; measured 1.50 against 1.90 s and 1.42 against 1.55 s); its
+    trunk's slower unbounded return (τ_r = 0.3 s) settled 0.2–0.5 s later than the open loop's."""
+    ours, theirs = (run(c, duration_s=4.0, push=push) for c in ("attitude", "open-loop"))
+    assert not ours.result.fell and not theirs.result.fell
+    assert ours.metrics["com_settling_time_s"] <= theirs.metrics["com_settling_time_s"] + SETTLING_TOLERANCE_S

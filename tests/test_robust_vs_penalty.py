@@ -66,15 +66,18 @@ def test_each_mode_reaches_every_epsac_loop() -> None:
     assert make_controller("open-loop", None, "matched").name == "open-loop"  # no EPSAC: nothing to set
 
 
-@pytest.mark.parametrize(("controller", "metric", "nominal_differs"), [
-    ("attitude", "torso_pitch_max_deg", 2.0),  # its default is robust: nominal must differ
-    ("zmp", "com_dev_max_m", 1.3),  # its default is nominal: robust must differ
+@pytest.mark.parametrize(("controller", "peak_n", "metric", "nominal_differs"), [
+    # its default is robust: nominal must differ. At 40 N its ZMP stays 5 cm inside the toes, where the pitch
+    # loop's ZMP bound does not act; at 80 N that bound holds every mode's trunk alike (5.6–5.8°).
+    ("attitude", 40.0, "torso_pitch_max_deg", 2.0),
+    ("zmp", 80.0, "com_dev_max_m", 1.3),  # its default is nominal: robust must differ
 ])
-def test_short_closed_loop_run_of_each_mode(controller: str, metric: str, nominal_differs: float) -> None:
-    """An 80 N push at the neck: every mode stands; matched ≈ robust; nominal is another controller."""
+def test_short_closed_loop_run_of_each_mode(controller: str, peak_n: float, metric: str,
+                                            nominal_differs: float) -> None:
+    """A push at the neck: every mode stands; matched ≈ robust; nominal is another controller."""
     values = {}
     for mode in ("robust", "nominal", "matched"):
-        outcome = run(controller, 1.0, push=SMALL_PUSH, robust_mode=mode)
+        outcome = run(controller, 1.0, push={**SMALL_PUSH, "peak_n": peak_n}, robust_mode=mode)
         assert not outcome.metrics["fell"]
         values[mode] = outcome.metrics[metric]
     assert values["matched"] == pytest.approx(values["robust"], rel=0.05)

@@ -27,6 +27,9 @@ moved the ZMP 5 cm the wrong way at the push's onset, and the controller fell
 under pushes the standing posture survived (capacity 0.85 of the open
 loop's); with τ_r = 0.3 s it is 1.00–1.02 of it at the pelvis and
 1.15 at the neck forward. ``return_time_s = None`` restores the seed's form.
+The shipped pitch loop returns with τ_r = 0.2 s, its angular acceleration
+bounded by the trunk's reaction on the measured ZMP (:data:`ATTITUDE_PITCH`,
+:mod:`poise.control.trunk_reaction`).
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ from numpy.typing import NDArray
 from poise.control.base import Stabilizer
 from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.plan import ReferencePlan
+from poise.control.trunk_reaction import acceleration_bounds, reaction_lever_m
 from poise.epsac import DisturbanceModel, Epsac, QpStatus, RobustVia
 from poise.models import double_integrator_model
 
@@ -87,6 +91,15 @@ class AttitudeParams:
         feed_forward: the reference's rate and angular acceleration go to the
             servos with the angle (the torque of the commanded motion,
             :mod:`poise.robot.servo`); False: the angle alone.
+        zmp_bound: the acceleration's change per period is bounded so that the
+            trunk's reaction keeps the measured ZMP inside the standing soles
+            along the loop's axis (:mod:`poise.control.trunk_reaction`): a trunk
+            turning with a push is not braked while the ZMP is at the edge the
+            braking would push it over (the feet take no more of the push's
+            angular momentum), nor sent back upright faster than the feet allow.
+        side_release_m: the ZMP bound is lifted while the measured ZMP is within
+            this distance of the soles' edges across the loop's axis (m): a foot
+            rocking on its side edge (see :data:`ATTITUDE_PITCH`).
     """
 
     n1: int = 1
@@ -105,6 +118,8 @@ class AttitudeParams:
     max_lead_rad: float = math.inf
     from_soles: bool = False
     feed_forward: bool = True
+    zmp_bound: bool = False
+    side_release_m: float = 0.01
 
 
 #: The seed's first-order reference with a torso plan (τ = 0.1 s, 0.1 rad anti-windup) and a
@@ -131,7 +146,27 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: ±3° apart 20 ms into the push) that loads the foot the push already loads.
 #: With both, all five stand, and the paper's neck push too (20° of pitch;
 #: paper 18.6°).
-ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True)
+#:
+#: The pitch loop bounds its acceleration by the ZMP (``zmp_bound``), which lets
+#: its free body return with τ_r = 0.2 s instead of 0.3 s. Measured on COMAN
+#: (0.1 s half sines): unbounded, τ_r = 0.2 s toppled it under the paper's push
+#: (braking the trunk at the toe's edge tipped the feet 7°, and it fell over its
+#: heels on the way back), while with τ_r = 0.3 s the CoM settled after the
+#: standing posture's in 73 of the no-harm study's 104 pushes; bounded with
+#: 0.2 s, the paper's push stands (21.9°, CoM settled in 1.08 s against 2.08 s)
+#: and 47 of 104 settle later, with no case where the standing posture stands and
+#: it falls. 0.15 s settles faster still (25 of 104) but falls at 255 N on the
+#: torso's forward diagonals, which the standing posture survives; 0.3 s, bounded
+#: or not, stands 240 N on the neck's forward diagonals, which 0.2 s and the
+#: standing posture do not. Released at a side edge: bounded throughout, a trunk
+#: left to turn on at 450 N forward-left at the pelvis reached the 29° limit
+#: while the feet rocked on their outer edges, and the robot fell sideways (it
+#: stands, 26°, with the release). The faster return costs some tolerance of
+#: sensing delay: with 20 ms of it and noisy encoders and F/T sensors (the
+#: sensing study), one of twelve 160 N neck pushes the standing posture survives
+#: topples it 2 s after the push (the trunk's return overshoots upright to −18°
+#: and carries the CoM over the heels), where τ_r = 0.3 s stands all twelve.
+ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, zmp_bound=True)
 ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False)
 
 
@@ -154,15 +189,23 @@ class AttitudeAxis:
                          u_min=-limit, u_max=limit, disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts),
                          input_disturbance_hz=params.input_disturbance_hz)
 
-    def acceleration(self, angle: float, rate: float, target: float) -> float:
-        """The angular acceleration to apply now (rad/s²)."""
+    def acceleration(self, angle: float, rate: float, target: float,
+                     bounds: tuple[float, float] | None = None) -> float:
+        """The angular acceleration to apply now (rad/s²), within ``bounds`` (low, high) if given
+        (intersected with the loop's own ±``max_acceleration_rad_s2``)."""
+        u_min = u_max = None
+        if bounds is not None:
+            limit = self.params.max_acceleration_rad_s2
+            u_min, u_max = max(bounds[0], -limit), min(bounds[1], limit)
+            if u_min > u_max:  # the last move is outside the loop's own limit: hold it there
+                u_min = u_max = min(max(self.mpc.u_last, -limit), limit)
         tau = self.params.return_time_s
         if tau is None:
-            return self.mpc.step(angle, target, state=(angle, rate))
+            return self.mpc.step(angle, target, state=(angle, rate), u_min=u_min, u_max=u_max)
         s = self._ahead_s
         decay = np.exp(-s / tau)
         setpoint = target + ((angle - target) * (1.0 + s / tau) + rate * s) * decay
-        return self.mpc.step(angle, setpoint, state=(angle, rate))
+        return self.mpc.step(angle, setpoint, state=(angle, rate), u_min=u_min, u_max=u_max)
 
     @property
     def infeasible(self) -> bool:
@@ -194,6 +237,22 @@ class AttitudeController(Stabilizer):
     def _start(self, state: RobotState, info: RobotInfo) -> None:
         self.axes = [AttitudeAxis(self.params, info.ts), AttitudeAxis(self.roll_params, info.ts)]
         self.targets = (info.standing_torso_pitch_rad, info.standing_torso_roll_rad)
+        self._lever_m = reaction_lever_m(info)
+
+    def _zmp_bounds(self, k: int, axis: AttitudeAxis, zmp_m: FloatArray) -> tuple[float, float] | None:
+        """Axis ``k``'s (0 pitch, 1 roll) acceleration bounds from the trunk's reaction, or None."""
+        if not axis.params.zmp_bound:
+            return None
+        x_min, y_min, x_max, y_max = self._standing_box()
+        along, across = (0, 1) if k == 0 else (1, 0)
+        low, high = ((x_min, x_max), (y_min, y_max))[along]
+        side_low, side_high = ((x_min, x_max), (y_min, y_max))[across]
+        side = float(zmp_m[across])
+        release = axis.params.side_release_m
+        if not (side_low + release < side < side_high - release):  # at a side edge, or unmeasured
+            return None
+        return acceleration_bounds(float(zmp_m[along]), low, high, axis.mpc.u_last, self._lever_m,
+                                   -1.0 if k == 0 else 1.0)
 
     def torso_motion(self, state: RobotState) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(angle, rate, acceleration) references of (pitch, roll) for the next period."""
@@ -204,10 +263,11 @@ class AttitudeController(Stabilizer):
         for k, (axis, (theta, omega), target) in enumerate(zip(self.axes, measured, self.targets)):
             # From the soles: the torso relative to the feet, as the IK realises it.
             on_feet, on_feet_rate = float(theta - tilt[k]), float(omega - tilt_rate[k])
+            bounds = self._zmp_bounds(k, axis, state.zmp_m)
             if axis.params.from_soles:
-                a = axis.acceleration(on_feet, on_feet_rate, target)
+                a = axis.acceleration(on_feet, on_feet_rate, target, bounds)
             else:
-                a = axis.acceleration(float(theta), float(omega), target)
+                a = axis.acceleration(float(theta), float(omega), target, bounds)
             # The plan moves the torso relative to the feet, as the IK realises it: realigned to the world
             # angle, a sole's tilt (a foot rocking on its edge) would be added to the hips every period.
             position, velocity = axis.plan.step([on_feet], [on_feet_rate], [a])
