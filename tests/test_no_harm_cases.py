@@ -21,6 +21,8 @@ CASES = [
     # 103 % of the feet-flat bound: the standing posture rocks on its heels; the CoM plan once followed it back
     ("dcm", {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
     ("lqr", {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
+    # the ZMP controller's faster CoM plan (τ 0.1 s) fell here until it relaxed with 0.5 s while saturated
+    ("zmp", {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
     ("integrated-ni", {"peak_n": 160.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
     # the attitude controller's trunk braking at a pelvis push's onset (the seed's first-order reference)
     ("attitude", {"peak_n": 340.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis"}),
@@ -94,5 +96,17 @@ def test_the_attitude_controller_settles_forward_no_slower_than_standing_still(p
     loop's (the no-harm study's 0.05 s tolerance; measured 1.50 against 1.90 s and 1.42 against 1.55 s); its
     trunk's slower unbounded return (τ_r = 0.3 s) settled 0.2–0.5 s later than the open loop's."""
     ours, theirs = (run(c, duration_s=4.0, push=push) for c in ("attitude", "open-loop"))
+    assert not ours.result.fell and not theirs.result.fell
+    assert ours.metrics["com_settling_time_s"] <= theirs.metrics["com_settling_time_s"] + SETTLING_TOLERANCE_S
+
+
+@pytest.mark.parametrize("push", [{"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0},
+                                  {"peak_n": 75.0, "duration_s": 0.1, "at_s": 1.0, "body": "torso", "direction_deg": 90.0}],
+                         ids=["neck-60N-left", "torso-75N-left"])
+def test_the_zmp_controller_settles_sideways_no_slower_than_standing_still(push: dict) -> None:
+    """Sideways pushes the standing posture survives: the ZMP controller's CoM settles no later than the open
+    loop's (measured 0.36 against 0.47 s and 0.37 against 0.49 s); with its CoM plan's τ of 0.25 s the feet
+    rocked edge to edge at 4 Hz and it settled in 1.44 and 1.18 s."""
+    ours, theirs = (run(c, duration_s=4.0, push=push) for c in ("zmp", "open-loop"))
     assert not ours.result.fell and not theirs.result.fell
     assert ours.metrics["com_settling_time_s"] <= theirs.metrics["com_settling_time_s"] + SETTLING_TOLERANCE_S

@@ -62,7 +62,7 @@ class IntegratedNoCompensation(Stabilizer):
 
     def __init__(self, zmp: ZmpParams | None = None, attitude: AttitudeParams | None = None) -> None:
         super().__init__()
-        self.zmp = ZmpController(zmp)
+        self.zmp = ZmpController(zmp or ZmpParams())
         self.attitude = AttitudeController(attitude or INTEGRATED_ATTITUDE)
 
     @classmethod

@@ -115,8 +115,9 @@ class LqrParams:
         margin_m: the ZMP is kept this far inside the polygon's bounding box
             (0, as the ZMP controller).
         reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`); 0.25 s,
-            as the ZMP controller's (0.1 s fell under a 200 N push backward at the
-            pelvis that the standing posture survives, and settled slower).
+            as I's and NI's ZMP loops' (:class:`~poise.control.zmp.ZmpParams`; 0.1 s fell,
+            before the saturated τ below, under a 200 N push backward at the pelvis that
+            the standing posture survives, and settled slower).
         max_com_lead_m: the plan's anti-windup bound (m).
         saturated_time_constant_s: τ of the CoM plan while the ankles are
             saturated, 0.5 s, as :class:`~poise.control.dcm.DcmParams`'s (measured

@@ -78,6 +78,9 @@ class ZmpParams:
             0.25 s measured best over τ ∈ {0, 0.1, 0.25} for the impulse
             capacity at the neck and the pelvis and the soft push.
         max_com_lead_m: the plan's anti-windup bound (m).
+        saturated_time_constant_s: τ of the CoM plan while the ankles are
+            saturated (:meth:`~poise.control.base.Stabilizer.ankles_saturated`),
+            or None for τ throughout.
     """
 
     n1: int = 0
@@ -93,6 +96,7 @@ class ZmpParams:
     zmp_feedback: Literal["model", "measured"] = "model"
     reference_time_constant_s: float = 0.25
     max_com_lead_m: float = 0.02
+    saturated_time_constant_s: float | None = None
 
 
 class ZmpAxis:
@@ -135,6 +139,21 @@ class ZmpAxis:
         return self.mpc.last is not None and self.mpc.last.status is QpStatus.INFEASIBLE
 
 
+#: The ZMP controller's own settings: :class:`ZmpParams` with a CoM plan of τ = 0.1 s that
+#: relaxes with 0.5 s while the ankles are saturated (as :class:`~poise.control.dcm.DcmParams`'s).
+#: Measured on COMAN: with τ = 0.25 s throughout, after a sideways push the standing posture
+#: survives the feet rocked from one edge to the other at 4 Hz for 2 s (200 N at the pelvis: the
+#: hips commanded ±3 cm, the CoM settled in 1.84 s against the open loop's 0.83 s); with τ = 0.1 s
+#: it settles in 0.87 s. With 0.1 s throughout it fell under 200 N backward at the pelvis, which
+#: the standing posture survives; relaxing with 0.5 s while saturated it stands (2.15 s). I and NI
+#: keep :class:`ZmpParams`'s 0.25 s: theirs settle no faster with 0.1 s (their sideways settling is
+#: their trunk's), and their held pushes settle 0.4–0.5 s later. Measured against it: a plausible
+#: gyro spike (1 or 2 rad/s for 50 ms) 0.6 s after the paper's push, near the limit of what the
+#: feet hold, now topples it (with 0.25 s it stood both and fell at 3 rad/s; dcm, whose plan
+#: is the same, falls at all three, as do I and LQR at 2 rad/s).
+ZMP_CONTROLLER = ZmpParams(reference_time_constant_s=0.1, saturated_time_constant_s=0.5)
+
+
 class ZmpController(Stabilizer):
     """The seed's ZMP-based CoM controller, x and y."""
 
@@ -142,18 +161,19 @@ class ZmpController(Stabilizer):
 
     def __init__(self, params: ZmpParams | None = None) -> None:
         super().__init__()
-        self.params = params or ZmpParams()
+        self.params = params or ZMP_CONTROLLER
 
     @classmethod
     def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "ZmpController":
         """Default parameters but the SVD extension's strength (and how it acts)."""
-        return cls(replace(ZmpParams(), robust=strength, robust_via=via))
+        return cls(replace(ZMP_CONTROLLER, robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
         self.axes = [ZmpAxis(self.params, info.com_height_m, info.ts) for _ in range(2)]
         for axis in self.axes:
             axis.reset()
-        self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m)
+        self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m,
+                                      self.params.saturated_time_constant_s)
         self._measured_zmp = self.params.zmp_feedback == "measured"
         # The ZMP reference is where the robot stands, the CoM's ground projection
         # at rest (reference/epsac.md: "the support-polygon centre (or a ZMP reference)").
