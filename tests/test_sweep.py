@@ -315,9 +315,16 @@ def test_ctrl_c_prints_one_line_and_no_worker_tracebacks(tmp_path: Path) -> None
     # row and the signal, which then reached a sweep already shutting down (exit 0)
     sweep = _seed_sweep(tmp_path / "seeds.yaml", seeds=200)
     out = tmp_path / "out"
-    process = subprocess.Popen([sys.executable, "-m", "poise.cli", "sweep", str(sweep), "--out", str(out),
-                                "--workers", "2"], start_new_session=True, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
+    # A terminal's child does not ignore SIGINT. This test's process sometimes does (measured in the full suite
+    # under xdist: SIG_IGN at this test's start, so the child inherited it and ran all 200 runs, exit 0, or past
+    # the 60 s timeout), and an exec'd child keeps an ignored signal ignored: give it a handled one.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        process = subprocess.Popen([sys.executable, "-m", "poise.cli", "sweep", str(sweep), "--out", str(out),
+                                    "--workers", "2"], start_new_session=True, stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     try:
         deadline = time.monotonic() + 40
         while _count(out / DB_NAME) < 1:
