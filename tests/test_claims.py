@@ -98,6 +98,21 @@ def test_release_gives_the_runs_back(db: Path) -> None:
         second.close()
 
 
+def test_a_claim_cut_short_by_ctrl_c_is_rolled_back_and_release_still_works(db: Path) -> None:
+    """A Ctrl-C between a claim's BEGIN and its COMMIT leaves the transaction open (its half-written claims
+    uncommitted): the release on the way out rolls it back and succeeds, and another sweep can claim the runs."""
+    first, second = RunClaims(db), RunClaims(db)
+    try:
+        first.connection.execute("BEGIN IMMEDIATE")  # where a KeyboardInterrupt left the claim
+        first.connection.execute("INSERT INTO claims (run_id, claimer) VALUES (?, ?)", (RUN_IDS[0], first.claimer))
+        first.release()  # raised "cannot start a transaction within a transaction" before
+        assert not first.connection.in_transaction
+        assert second.claim(RUN_IDS[:3]) == set(RUN_IDS[:3])
+    finally:
+        first.close()
+        second.close()
+
+
 def test_concurrent_claimers_never_take_one_run_twice(db: Path) -> None:
     """Four sweeps claiming batches of the same runs at once: every run claimed exactly once.
 

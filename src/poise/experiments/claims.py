@@ -97,14 +97,23 @@ class RunClaims:
 
     @contextmanager
     def _transaction(self) -> Iterator[None]:
-        """``BEGIN IMMEDIATE`` … ``COMMIT``: the database's write lock held throughout, rolled back on failure."""
+        """``BEGIN IMMEDIATE`` … ``COMMIT``: the database's write lock held throughout, rolled back on failure.
+
+        A transaction still open on this connection (only this sweep's main thread uses it) is one a Ctrl-C
+        cut short between its ``BEGIN`` and its ``COMMIT`` or ``ROLLBACK``: it is rolled back first (measured:
+        the KeyboardInterrupt landed there, and the claims' release on the way out failed with "cannot start
+        a transaction within a transaction", exit 1 and a traceback instead of ``poise: interrupted``).
+        """
+        if self.connection.in_transaction:
+            self.connection.execute("ROLLBACK")
         self.connection.execute("BEGIN IMMEDIATE")
         try:
             yield
+            self.connection.execute("COMMIT")
         except BaseException:
-            self.connection.execute("ROLLBACK")
+            if self.connection.in_transaction:
+                self.connection.execute("ROLLBACK")
             raise
-        self.connection.execute("COMMIT")
 
     def claim(self, run_ids: Iterable[str]) -> set[str]:
         """Claim the runs of ``run_ids`` no one has recorded or holds; return the ones claimed."""
