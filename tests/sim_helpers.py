@@ -1,14 +1,17 @@
-"""Shared helpers of the simulation tests: one place that runs a scenario, one that gives COMAN's RobotInfo."""
+"""Shared helpers of the simulation tests: one place that runs a scenario, one that gives COMAN's RobotInfo,
+one that builds a RobotState of COMAN standing."""
 
 from __future__ import annotations
 
 from functools import lru_cache
 
+import numpy as np
+
 from poise.config import build_scenario
 from poise.loop import RunOutcome
 from poise.robot.info import standing_info
 from poise.robot.registry import load_robot
-from poise.types import RobotInfo
+from poise.types import RobotInfo, RobotState
 import poise
 
 
@@ -16,6 +19,21 @@ import poise
 def coman_info(ts: float = 0.005) -> RobotInfo:
     """COMAN's standing RobotInfo at the control period ``ts`` (s), as the pipeline makes it."""
     return standing_info(load_robot("coman"), ts)
+
+
+def coman_state(**fields: object) -> RobotState:
+    """COMAN standing still as a stabilizer reads it, with ``fields`` replaced: the CoM at the origin at its
+    standing height, the ZMP under it, the standing polygon, torso and pelvis; 150 N on each foot."""
+    info = coman_info()
+    standing: dict[str, object] = dict(
+        time_s=0.0, com_m=np.array([0.0, 0.0, info.com_height_m]), com_velocity_m_s=np.zeros(3),
+        zmp_m=np.zeros(2), support_polygon_m=info.support_polygon_m,
+        torso_pitch_rad=info.standing_torso_pitch_rad, torso_roll_rad=info.standing_torso_roll_rad,
+        torso_pitch_rate_rad_s=0.0, torso_roll_rate_rad_s=0.0,
+        pelvis_position_m=info.standing_pelvis_m.copy(), pelvis_quat=np.array([1.0, 0.0, 0.0, 0.0]),
+        foot_loads_n=np.full(2, 150.0), sole_positions_m=np.zeros((2, 3)), joint_positions_rad=np.zeros(1),
+        joint_velocities_rad_s=np.zeros(1))
+    return RobotState(**{**standing, **fields})  # type: ignore[arg-type]
 
 
 def scenario_fields(controller: str = "open-loop", duration_s: float = 3.0, **extra: object) -> dict:

@@ -6,7 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from sim_helpers import PAPER_PUSH, coman_info, run
+from sim_helpers import PAPER_PUSH, coman_info, coman_state, run
 
 from poise.control.attitude import (
     ATTITUDE_PITCH,
@@ -60,14 +60,8 @@ def test_the_trunk_is_not_braked_over_the_toes_unless_the_feet_rock_sideways() -
     side = float(info.support_polygon_m[:, 1].max())
 
     def state(t: float, zmp: tuple[float, float], pitch: float = 0.0, rate: float = 0.0) -> RobotState:
-        return RobotState(
-            time_s=t, com_m=np.array([0.0, 0.0, info.com_height_m]), com_velocity_m_s=np.zeros(3),
-            zmp_m=np.array(zmp), support_polygon_m=info.support_polygon_m,
-            torso_pitch_rad=info.standing_torso_pitch_rad + pitch, torso_roll_rad=info.standing_torso_roll_rad,
-            torso_pitch_rate_rad_s=rate, torso_roll_rate_rad_s=0.0,
-            pelvis_position_m=info.standing_pelvis_m.copy(), pelvis_quat=np.array([1.0, 0.0, 0.0, 0.0]),
-            foot_loads_n=np.full(2, 150.0), sole_positions_m=np.zeros((2, 3)), joint_positions_rad=np.zeros(1),
-            joint_velocities_rad_s=np.zeros(1), support_tilt_rad=np.zeros(2))
+        return coman_state(time_s=t, zmp_m=np.array(zmp), torso_pitch_rad=info.standing_torso_pitch_rad + pitch,
+                           torso_pitch_rate_rad_s=rate)
 
     def pitch_acceleration(params: AttitudeParams, zmp: tuple[float, float]) -> float:
         controller = AttitudeController(params, ATTITUDE_ROLL)
@@ -88,14 +82,8 @@ def test_from_soles_a_body_rocking_as_one_piece_is_no_error_and_the_roll_loop_fe
     info = coman_info()
 
     def state(t: float, pitch: float, roll_rate: float) -> RobotState:
-        return RobotState(
-            time_s=t, com_m=np.array([0.0, 0.0, info.com_height_m]), com_velocity_m_s=np.zeros(3),
-            zmp_m=np.zeros(2), support_polygon_m=info.support_polygon_m,
-            torso_pitch_rad=info.standing_torso_pitch_rad + pitch, torso_roll_rad=info.standing_torso_roll_rad,
-            torso_pitch_rate_rad_s=0.0, torso_roll_rate_rad_s=roll_rate,
-            pelvis_position_m=info.standing_pelvis_m.copy(), pelvis_quat=np.array([1.0, 0.0, 0.0, 0.0]),
-            foot_loads_n=np.full(2, 150.0), sole_positions_m=np.zeros((2, 3)), joint_positions_rad=np.zeros(1),
-            joint_velocities_rad_s=np.zeros(1), support_tilt_rad=np.array([pitch, 0.0]))
+        return coman_state(time_s=t, torso_pitch_rad=info.standing_torso_pitch_rad + pitch,
+                           torso_roll_rate_rad_s=roll_rate, support_tilt_rad=np.array([pitch, 0.0]))
 
     rock = np.radians(3.0)
     shipped, seed = AttitudeController(), AttitudeController(AttitudeParams(), FIRST_ORDER_ATTITUDE)

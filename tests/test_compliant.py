@@ -12,7 +12,7 @@ from poise.physics import GRAVITY_M_S2
 from poise.types import RobotState
 from poise.control.compliant import CompliantParams, CompliantStabilizer, held_force_share, standing_load_factor
 from poise.loop import run
-from sim_helpers import coman_info
+from sim_helpers import coman_info, coman_state
 
 TS = 0.005
 #: A support polygon far wider than any ZMP here, so the clipping to the soles stays out of the way (m).
@@ -22,15 +22,10 @@ WIDE = np.array([[-10.0, -10.0], [10.0, -10.0], [10.0, 10.0], [-10.0, 10.0]])
 def synthetic_state(t: float, zmp: tuple[float, float], loads: tuple[float, float],
                     polygon: np.ndarray = WIDE) -> RobotState:
     """A standing robot (CoM at the origin) whose F/T sensors read this ZMP and these loads."""
-    return RobotState(
-        time_s=t, com_m=np.array([0.0, 0.0, 0.49]), com_velocity_m_s=np.zeros(3),
-        zmp_m=np.array(zmp, dtype=float), support_polygon_m=polygon,
-        torso_pitch_rad=0.0, torso_roll_rad=0.0, torso_pitch_rate_rad_s=0.0, torso_roll_rate_rad_s=0.0,
-        pelvis_position_m=coman_info().standing_pelvis_m.copy(), pelvis_quat=np.array([1.0, 0.0, 0.0, 0.0]),
-        foot_loads_n=np.array(loads, dtype=float),
-        sole_positions_m=np.array([[0.0, 0.0726, 0.0], [0.0, -0.0726, 0.0]]),
-        joint_positions_rad=np.zeros(1), joint_velocities_rad_s=np.zeros(1),
-    )
+    return coman_state(time_s=t, com_m=np.array([0.0, 0.0, 0.49]), zmp_m=np.array(zmp, dtype=float),
+                       support_polygon_m=polygon, torso_pitch_rad=0.0, torso_roll_rad=0.0,
+                       foot_loads_n=np.array(loads, dtype=float),
+                       sole_positions_m=np.array([[0.0, 0.0726, 0.0], [0.0, -0.0726, 0.0]]))
 
 
 def standing_loads() -> tuple[float, float]:

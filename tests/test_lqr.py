@@ -15,7 +15,7 @@ from poise.control.lqr import LqrParams, LqrStabilizer, RiccatiNotConverged, dis
 from poise.experiments.metrics import compute_metrics
 from poise.models import next_reference
 from poise.loop import run
-from sim_helpers import coman_info
+from sim_helpers import coman_info, coman_state
 
 TS = 0.005
 
@@ -25,14 +25,9 @@ def com_state(com: tuple[float, float], velocity: tuple[float, float]) -> RobotS
     info = coman_info()
     pelvis = info.standing_pelvis_m.copy()
     pelvis[:2] += com
-    return RobotState(
-        time_s=0.0, com_m=np.array([com[0], com[1], info.com_height_m]),
-        com_velocity_m_s=np.array([velocity[0], velocity[1], 0.0]), zmp_m=np.array(com, dtype=float),
-        support_polygon_m=info.support_polygon_m,
-        torso_pitch_rad=0.0, torso_roll_rad=0.0, torso_pitch_rate_rad_s=0.0, torso_roll_rate_rad_s=0.0,
-        pelvis_position_m=pelvis, pelvis_quat=np.array([1.0, 0.0, 0.0, 0.0]), foot_loads_n=np.full(2, 150.0),
-        sole_positions_m=np.zeros((2, 3)), joint_positions_rad=np.zeros(1), joint_velocities_rad_s=np.zeros(1),
-    )
+    return coman_state(com_m=np.array([com[0], com[1], info.com_height_m]),
+                       com_velocity_m_s=np.array([velocity[0], velocity[1], 0.0]), zmp_m=np.array(com, dtype=float),
+                       torso_pitch_rad=0.0, torso_roll_rad=0.0, pelvis_position_m=pelvis)
 
 
 def started(params: LqrParams | None = None) -> LqrStabilizer:

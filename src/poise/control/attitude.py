@@ -244,14 +244,12 @@ class AttitudeController(Stabilizer):
         if not axis.params.zmp_bound:
             return None
         x_min, y_min, x_max, y_max = self._standing_box()
-        along, across = (0, 1) if k == 0 else (1, 0)
-        low, high = ((x_min, x_max), (y_min, y_max))[along]
-        side_low, side_high = ((x_min, x_max), (y_min, y_max))[across]
-        side = float(zmp_m[across])
-        release = axis.params.side_release_m
+        extent = ((x_min, x_max), (y_min, y_max))  # along x (pitch), along y (roll)
+        (low, high), (side_low, side_high) = extent[k], extent[1 - k]
+        side, release = float(zmp_m[1 - k]), axis.params.side_release_m
         if not (side_low + release < side < side_high - release):  # at a side edge, or unmeasured
             return None
-        return acceleration_bounds(float(zmp_m[along]), low, high, axis.mpc.u_last, self._lever_m,
+        return acceleration_bounds(float(zmp_m[k]), low, high, axis.mpc.u_last, self._lever_m,
                                    -1.0 if k == 0 else 1.0)
 
     def torso_motion(self, state: RobotState) -> tuple[FloatArray, FloatArray, FloatArray]:
