@@ -144,6 +144,35 @@ def test_capture_point_is_where_the_pendulum_comes_to_rest() -> None:
     assert series == pytest.approx([xi, 0.01])
 
 
+
+def _held_from_a_standing_start(force_n: float, ramp_s: float, delay_s: float, omega: float) -> bool:
+    """Integrate ξ̇ = ω(ξ − p + e(t)) (COMAN at the neck: e = F·h/(m g), d = 0.13 m): the ZMP at the ankle until
+    ``delay_s``, then at the toe; held iff ξ ends behind the equilibrium d − e once the force is constant."""
+    offset = force_n * 0.912 / (31.2 * 9.81)
+    xi, t, dt = 0.0, 0.0, 1e-6
+    while t < max(ramp_s, delay_s):
+        ramp = min(t / ramp_s, 1.0) if ramp_s > 0.0 else 1.0
+        xi += dt * omega * (xi - (0.13 if t >= delay_s else 0.0) + offset * ramp)
+        t += dt
+    return xi <= 0.13 - offset
+
+
+@pytest.mark.parametrize(("ramp_s", "delay_s"), [(0.02, 0.0), (0.02, 0.005), (0.02, 0.05), (0.2, 0.005)])
+def test_the_held_force_onset_bound_is_the_pendulums(ramp_s: float, delay_s: float) -> None:
+    """F·h ≤ m·g·d·e^{−ωδ}·ωT/(1 − e^{−ωT}): forces 0.5 % below it are held by the brute-force pendulum,
+    0.5 % above it are not; COMAN at the neck with the capacity's 20 ms ramp and one control period's reaction
+    gives 44.6 N, above the static 43.6 N only because the ramp's start sends ξ back."""
+    from poise.physics import held_force_onset_bound_n, pendulum_rate
+
+    omega = pendulum_rate(0.49)
+    bound = held_force_onset_bound_n(31.2, 0.49, 0.13, 0.912, ramp_s, delay_s)
+    assert _held_from_a_standing_start(0.995 * bound, ramp_s, delay_s, omega)
+    assert not _held_from_a_standing_start(1.005 * bound, ramp_s, delay_s, omega)
+    if (ramp_s, delay_s) == (0.02, 0.005):
+        assert bound == pytest.approx(44.6, abs=0.05)
+    assert held_force_onset_bound_n(31.2, 0.49, 0.13, 0.912, 10.0, 0.0, opposite_edge_m=0.07) == pytest.approx(
+        31.2 * 9.81 * 0.20 / 0.912)
+
 def test_held_push_capacity_stays_under_the_static_bound(tmp_path: Path) -> None:
     """The open loop's largest force held 2 s at the pelvis, forward: below m·g·d/h with the CoM over the
     ankles (what a CoM that does not move can resist) and above half of it."""
@@ -155,4 +184,4 @@ def test_held_push_capacity_stays_under_the_static_bound(tmp_path: Path) -> None
     data = json.loads((out / "capacity.json").read_text())
     assert data["unit"] == "N" and data["push"]["shape"] == "constant" and data["push"]["duration_s"] == 2.0
     held, bound = data["max_force_n"][0], data["held_force_bound_n"][0]
-    assert 0.5 * bound < held < bound < data["held_force_bound_far_edge_n"][0]
+    assert 0.5 * bound < held < bound < data["held_force_onset_bound_n"][0] < data["held_force_bound_far_edge_n"][0]

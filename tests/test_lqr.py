@@ -13,8 +13,10 @@ from poise.physics import GRAVITY_M_S2
 from poise.types import RobotState
 from poise.control.lqr import LqrParams, LqrStabilizer, RiccatiNotConverged, discrete_lqr
 from poise.experiments.metrics import compute_metrics
+from poise.experiments.no_harm import SETTLING_TOLERANCE_S
 from poise.models import next_reference
 from poise.loop import run
+import sim_helpers
 from sim_helpers import coman_info, coman_state
 
 TS = 0.005
@@ -62,9 +64,9 @@ def test_riccati_solves_the_dare_and_stabilises(params: LqrParams) -> None:
     assert np.abs(eigenvalues).max() < 1.0
 
 
-def test_default_poles_sit_near_the_mirror_of_the_zmp_zero() -> None:
-    """With R ≪ Q·(z_c/g)², the poles approach −ω, the mirror image of the ZMP output's zero at +ω."""
-    controller = started()
+def test_cheap_control_poles_sit_near_the_mirror_of_the_zmp_zero() -> None:
+    """With R ≪ Q·(z_c/g)² and q_c ≪ Q, the poles approach −ω, the mirror image of the ZMP output's zero at +ω."""
+    controller = started(LqrParams(com_weight=0.01, reference_time_constant_s=0.0))
     a, b = controller.model.a, controller.model.b.reshape(-1, 1)
     poles = np.log(np.linalg.eigvals(a - b @ controller.gain.reshape(1, -1)).astype(complex)) / TS
     omega = math.sqrt(GRAVITY_M_S2 / coman_info().com_height_m)
@@ -112,3 +114,22 @@ def test_stays_up_under_a_neck_push_that_topples_the_standing_posture() -> None:
                               control_dt_s=0.005)
     assert abs(metrics["com_final_offset_m"]) < 5e-3
     assert metrics["zmp_margin_min_m"] > -0.005  # the measured ZMP kept (nearly) inside the polygon
+
+
+@pytest.mark.parametrize(("push", "settled_s"), [
+    ({"peak_n": 180.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}, 1.5),
+    ({"peak_n": 120.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}, None),
+], ids=["paper-push", "neck-120N-left"])
+def test_the_default_weights_settle_the_com_after_a_push(push: dict, settled_s: float | None) -> None:
+    """The CoM weight q_c = 5 Q regulates the CoM, not only its ZMP: after the paper's push the CoM settles within
+    1.5 s (measured 1.47; 2.88 with q_c = 0.01 Q, the CoM held near the toes for a second), and after 120 N to the
+    left at the neck no later than the open loop's, within the no-harm study's 0.05 s (0.72 against 0.91 s; 1.27
+    with q_c = 0.01 Q)."""
+    ours = sim_helpers.run("lqr", duration_s=4.0, push=push)
+    assert not ours.result.fell
+    if settled_s is not None:
+        assert ours.metrics["com_settling_time_s"] < settled_s
+    else:
+        theirs = sim_helpers.run("open-loop", duration_s=4.0, push=push)
+        assert not theirs.result.fell
+        assert ours.metrics["com_settling_time_s"] <= theirs.metrics["com_settling_time_s"] + SETTLING_TOLERANCE_S

@@ -72,7 +72,8 @@ def _synthetic(tmp_path: Path) -> Reproduction:
                 "ankle_bound_at_push_height_ns": [12.1, 6.5], "finite_push_bound_ns": [12.1, 6.5], "tolerance_ns": 0.5,
                 "push": {"duration_s": 0.1}}
     held = {"controllers": {c: [30.0] for c in controllers}, "held_force_bound_n": [43.6],
-            "held_force_bound_far_edge_n": [60.0], "tolerance_n": 2.0, "push": {"duration_s": 2.0, "ramp_s": 0.02}}
+            "held_force_bound_far_edge_n": [60.0], "held_force_onset_bound_n": [44.6], "tolerance_n": 2.0,
+            "push": {"duration_s": 2.0, "ramp_s": 0.02}}
     costs = {c: {"mean_us": 200.0, "median_us": 190.0, "max_us": 400.0, "real_time_factor": 4.0}
              for c in controllers}
     costs["predictive-sampling"] = dict(COST)

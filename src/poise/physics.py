@@ -11,7 +11,13 @@ with the ZMP held at the polygon's edge, a distance d ahead of the CoM,
 - a push at height h above the floor turns the robot about its ankles as a
   push h/z times larger at the CoM: the bound is that at the CoM times z/h;
 - a constant force F at height h is held while F·h ≤ m·g·d (the ZMP inside
-  the foot, the CoM still).
+  the foot, the CoM still);
+- the same force reaching F along a ramp of T seconds, from the CoM at rest
+  over the ankles, with the ZMP at the edge δ seconds after the onset (a
+  controller's reaction), is held while
+  F·h ≤ m·g·d·e^{−ωδ}·ωT/(1 − e^{−ωT}) (:func:`held_force_onset_bound_n`):
+  the ramp's early part, while the ZMP is already ahead of the force's
+  offset, sends ξ back; the delay lets it run forward.
 
 reference/coman/push-bounds.md works these out for COMAN.
 """
@@ -78,3 +84,39 @@ def impulse_bound_ns(mass_kg: float, com_height_m: float, edge_distance_m: float
 def held_force_bound_n(mass_kg: float, edge_distance_m: float, push_height_m: float) -> float:
     """The largest constant horizontal force (N) held with the feet flat and the CoM still: m·g·d/h."""
     return mass_kg * GRAVITY_M_S2 * edge_distance_m / push_height_m
+
+
+def held_force_onset_bound_n(mass_kg: float, com_height_m: float, edge_distance_m: float, push_height_m: float,
+                             ramp_s: float, delay_s: float, opposite_edge_m: float = math.inf) -> float:
+    """The largest force (N) an ankle strategy holds from a standing start.
+
+    F·h ≤ m·g·d·e^{−ωδ}·ωT/(1 − e^{−ωT}), and F·h ≤ m·g·(d + b) with the CoM
+    at the opposite edge, b behind it.
+
+    The force rises linearly over T = ``ramp_s`` from zero and is then held;
+    the CoM starts at rest over the ankles and the ZMP stays under it until
+    δ = ``delay_s``, then sits at the edge, d ahead. With e(t) = F(t)·h/(m g)
+    the force's offset, ξ̇ = ω(ξ − p + e); ξ(0) = 0, and the push is held iff
+    ξ(t*) ≤ d − e at t* = max(T, δ), when e and p have stopped changing:
+    ∫₀^{t*} ω(e(s) − p(s)) e^{−ωs} ds ≤ (d − e)·e^{−ωt*}, which is
+    e·(1 − e^{−ωT})/(ωT) ≤ d·e^{−ωδ} for every T, δ ≥ 0. T → 0 gives m·g·d·e^{−ωδ}/h,
+    the static :func:`held_force_bound_n` at δ = 0 and below it after. A slow ramp
+    raises the first bound without limit; the second, the CoM held at the
+    opposite edge, caps it.
+
+    Args:
+        mass_kg: m.
+        com_height_m: z (ω = √(g/z)).
+        edge_distance_m: d, from the CoM's ground projection to the polygon's edge along the push.
+        push_height_m: h, the push point's height above the floor.
+        ramp_s: T ≥ 0.
+        delay_s: δ ≥ 0.
+        opposite_edge_m: b, from the CoM's ground projection to the polygon's opposite edge (inf: no cap).
+    """
+    if not (ramp_s >= 0.0 and delay_s >= 0.0):
+        raise ValueError(f"ramp_s and delay_s must be >= 0; got {ramp_s!r}, {delay_s!r}")
+    omega_t = pendulum_rate(com_height_m) * ramp_s
+    ramp_gain = omega_t / -math.expm1(-omega_t) if omega_t > 0.0 else 1.0
+    onset = (held_force_bound_n(mass_kg, edge_distance_m, push_height_m)
+             * math.exp(-pendulum_rate(com_height_m) * delay_s) * ramp_gain)
+    return min(onset, held_force_bound_n(mass_kg, edge_distance_m + opposite_edge_m, push_height_m))

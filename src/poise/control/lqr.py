@@ -102,16 +102,23 @@ class LqrParams:
 
     Attributes:
         zmp_weight: Q on (p − p_ref)² (1/m²), the quantity to regulate; the scale.
-        com_weight: q_c on (c − c_ref)² (1/m²): small, 1 % of Q. At rest the ZMP
-            error is the CoM error already; q_c keeps the state weight
-            positive definite even as R → 0.
+        com_weight: q_c on (c − c_ref)² (1/m²): 5 Q, so that the CoM itself
+            is regulated and not only its ZMP. With q_c = 0.01 Q (and R → 0) the
+            poles approach the cheap-control limit, a double pole at −ω (the
+            mirror image of the ZMP output's unstable zero, where the DCM law
+            with k_ξ = 1 puts them; −4.4 ± 0.5j s⁻¹ on COMAN), and, measured
+            on COMAN, after the paper's push the CoM stayed near the toes
+            (12.7 cm ahead) for a second and settled in 2.88 s; 19 of the
+            no-harm study's 104 impulsive pushes settled more than 0.05 s
+            after the open loop's. q_c = 5 Q puts them at −5.8 ± 3.8j: the
+            paper's push settles in 1.47 s, none of the 104 later than the
+            open loop, with no harm and no grid capacity lost (1, 3, 5 and
+            10 Q were measured: 1.96, 1.60, 1.47, 1.34 s; 10 Q fell under
+            450 N forward-left at the pelvis, which the standing posture survives).
         input_weight: R on c̈² (s⁴/m²): a 1 m/s² acceleration costs as much as a
             1 cm ZMP error. The acceleration's own ZMP term (z_c/g ≈ 5 cm per
             m/s²) weighs it 25 times more (Q·(z_c/g)² ≈ 2.5e-3), so R only
-            regularises: the closed-loop poles sit at −4.4 ± 0.5j s⁻¹ on COMAN,
-            near the cheap-control limit, a double pole at −ω (the mirror image
-            of the ZMP output's unstable zero), where the DCM law with
-            k_ξ = 1 puts them. R = 1e-3 moves them to −4.0 ± 1.2j.
+            regularises (R = 1e-3, with q_c = 0.01 Q, fell under the paper's push).
         margin_m: the ZMP is kept this far inside the polygon's bounding box
             (0, as the ZMP controller).
         reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`); 0.25 s,
@@ -129,7 +136,7 @@ class LqrParams:
     """
 
     zmp_weight: float = 1.0
-    com_weight: float = 0.01
+    com_weight: float = 5.0
     input_weight: float = 1e-4
     margin_m: float = 0.0
     reference_time_constant_s: float = 0.25

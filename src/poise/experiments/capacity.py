@@ -16,9 +16,12 @@ strategy's capture-point bound m·ω·d at the CoM's height (``ankle_bound_ns``)
 the same at the push's height (× z/h, ``ankle_bound_at_push_height_ns``) and
 weighted by the push's duration (÷ w, ``finite_push_bound_ns``: the bound a
 controller using the whole foot from the push's onset could reach); for a held
-push m·g·d/h with the CoM over the ankles (``held_force_bound_n``) and with it
-moved to the opposite edge (``held_force_bound_far_edge_n``). A controller far
-beyond them is a bug in the physics.
+push m·g·d/h with the CoM over the ankles (``held_force_bound_n``), with it
+moved to the opposite edge (``held_force_bound_far_edge_n``), and what an
+ankle strategy holds from a standing start, the force rising along the
+push's ramp and the ZMP at the edge one control period after its onset
+(``held_force_onset_bound_n``, :func:`poise.physics.held_force_onset_bound_n`).
+A controller far beyond them is a bug in the physics.
 """
 
 from __future__ import annotations
@@ -41,7 +44,8 @@ from poise.experiments.plots import _pyplot
 from poise.experiments.run import json_ready
 from poise.loop import run
 from poise.io import atomic_output
-from poise.physics import half_sine_weight, held_force_bound_n, impulse_bound_ns, pendulum_rate
+from poise.physics import (half_sine_weight, held_force_bound_n, held_force_onset_bound_n, impulse_bound_ns,
+                           pendulum_rate)
 from poise.robot.info import robot_info
 from poise.sim.disturbances import resolve_point
 from poise.sim.simulator import build_models
@@ -195,6 +199,12 @@ class SupportGeometry:
         return (held_force_bound_n(self.mass_kg, d, self.push_height_m),
                 held_force_bound_n(self.mass_kg, d + back, self.push_height_m))
 
+    def held_force_onset_bound_n(self, direction_deg: float, ramp_s: float, delay_s: float) -> float:
+        """What the ankles hold along θ from a standing start: the force ramped over ``ramp_s``, the ZMP at the
+        edge ``delay_s`` after its onset, capped by the CoM at the opposite edge (N)."""
+        return held_force_onset_bound_n(self.mass_kg, self.com_height_m, self.reach_m(direction_deg),
+                                        self.push_height_m, ramp_s, delay_s, self.reach_m(direction_deg + 180.0))
+
 
 def support_geometry(robot: str, body: str | None) -> SupportGeometry:
     """The bounds' view of ``robot`` standing, pushed at ``body`` (None: its default push point)."""
@@ -299,10 +309,13 @@ def _map_document(robot: str, controllers: list[str], directions: int, settings:
         })
     else:
         bounds = np.array([geometry.held_force_bounds_n(float(d)) for d in directions_deg])
+        reaction_s = build_scenario({"robot": robot}, "capacity").control_dt_s
         result.update({
             "max_force_n": per_controller[controllers[0]],
             "held_force_bound_n": bounds[:, 0].tolist(),
             "held_force_bound_far_edge_n": bounds[:, 1].tolist(),
+            "held_force_onset_bound_n": [geometry.held_force_onset_bound_n(float(d), settings.ramp_s, reaction_s)
+                                         for d in directions_deg],
             "push": {"shape": "constant", "duration_s": settings.hold_s, "ramp_s": settings.ramp_s,
                      "body": settings.body or "default", "at_s": settings.at_s},
             "tolerance_n": settings.tolerance_n,
@@ -317,7 +330,8 @@ _BOUND_CURVES = {
             ("ankle_bound_at_push_height_ns", "k:", "ankle bound at the push's height"),
             ("finite_push_bound_ns", "k-.", "… for the push's duration")),
     "N": (("held_force_bound_n", "k--", "held, CoM over the ankles"),
-          ("held_force_bound_far_edge_n", "k:", "held, CoM at the opposite edge")),
+          ("held_force_bound_far_edge_n", "k:", "held, CoM at the opposite edge"),
+          ("held_force_onset_bound_n", "k-.", "held from a standing start (ramp, 1 period)")),
 }
 
 

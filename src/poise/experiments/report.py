@@ -288,7 +288,9 @@ def write_report(reproduction, document: dict[str, object], out_dir: Path, quick
         bound_rows = "".join(f"<tr><td><i>{label}</i></td>" + "".join(
             f"<td class=num>{data[key][0]:.0f}</td>" for data in reproduction.held.values()) + "</tr>"
             for key, label in (("held_force_bound_n", "held with the CoM over the ankles"),
-                               ("held_force_bound_far_edge_n", "held with the CoM at the heel")))
+                               ("held_force_bound_far_edge_n", "held with the CoM at the heel"),
+                               ("held_force_onset_bound_n", "held from a standing start (the ramp; the ZMP at the "
+                                                            "toes one control period after the onset)")))
         first = next(iter(reproduction.held.values()))
         parts.append("<h2>Beyond the paper: sustained pushes</h2>"
                      f"<p>The largest constant force held {first['push']['duration_s']:g} s forward "

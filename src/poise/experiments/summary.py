@@ -92,7 +92,9 @@ def _capacity_lines(document: Mapping) -> list[str]:
         values = ", ".join(f"{name} {v[0]:.0f} N" for name, v in held["controllers"].items())
         lines.append(f"Held {held['push']['duration_s']:g} s forward at the {body} (to {held['tolerance_n']:g} N): "
                      f"{values}; the feet allow {held['held_force_bound_n'][0]:.1f} N with the CoM over the ankles, "
-                     f"{held['held_force_bound_far_edge_n'][0]:.1f} N with it at the heel.")
+                     f"{held['held_force_bound_far_edge_n'][0]:.1f} N with it at the heel, and an ankle strategy "
+                     f"{held['held_force_onset_bound_n'][0]:.1f} N from a standing start (the force rising over "
+                     f"{held['push']['ramp_s'] * 1000:g} ms, the ZMP at the toes one control period after).")
     return lines
 
 
