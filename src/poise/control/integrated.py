@@ -53,6 +53,19 @@ FloatArray = NDArray[np.float64]
 #: The attitude loops' settings inside I and NI (see the module docstring).
 INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 
+#: The ZMP loops' settings inside I and NI: :class:`ZmpParams` with a CoM plan of τ = 0.15 s that
+#: relaxes with 0.5 s while the ankles are saturated. Measured on COMAN with stiff joints (the
+#: paper's assumption), with :class:`ZmpParams`'s 0.25 s throughout, I and NI fell under 0.1 s
+#: half sines at the neck that the standing posture stands, from 60 N forward and 30 N backward.
+#: The whole rigid body rocked on its feet, heel to toe; the ZMP controller alone, and I's trunk loops
+#: alone, each kept that rocking going (the soles tilting about 1° for the rest of the run), and
+#: together they fell. With 0.15 s they stand every neck push the open loop stands (30–90 N
+#: backward, 30–120 N forward) and the paper's 180 N too, still rocking; with 0.2 s they fell at
+#: 30 and 60 N. With 0.1 s (the ZMP controller's, with the saturated 0.5 s, 1 s or none) the
+#: series-elastic COMAN fell under 450 N forward-left at the pelvis, which the standing posture
+#: survives and 0.15 s stands.
+INTEGRATED_ZMP = ZmpParams(reference_time_constant_s=0.15, saturated_time_constant_s=0.5)
+
 
 class IntegratedNoCompensation(Stabilizer):
     """The seed's NI: the ZMP and attitude controllers at once, uncoupled."""
@@ -62,13 +75,13 @@ class IntegratedNoCompensation(Stabilizer):
 
     def __init__(self, zmp: ZmpParams | None = None, attitude: AttitudeParams | None = None) -> None:
         super().__init__()
-        self.zmp = ZmpController(zmp or ZmpParams())
+        self.zmp = ZmpController(zmp or INTEGRATED_ZMP)
         self.attitude = AttitudeController(attitude or INTEGRATED_ATTITUDE)
 
     @classmethod
     def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "IntegratedNoCompensation":
         """Default parameters but the SVD extension's strength (and how it acts) in all four loops."""
-        return cls(zmp=replace(ZmpParams(), robust=strength, robust_via=via),
+        return cls(zmp=replace(INTEGRATED_ZMP, robust=strength, robust_via=via),
                    attitude=replace(INTEGRATED_ATTITUDE, robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:

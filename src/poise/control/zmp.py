@@ -146,8 +146,7 @@ class ZmpAxis:
 #: hips commanded ±3 cm, the CoM settled in 1.84 s against the open loop's 0.83 s); with τ = 0.1 s
 #: it settles in 0.87 s. With 0.1 s throughout it fell under 200 N backward at the pelvis, which
 #: the standing posture survives; relaxing with 0.5 s while saturated it stands (2.15 s). I and NI
-#: keep :class:`ZmpParams`'s 0.25 s: theirs settle no faster with 0.1 s (their sideways settling is
-#: their trunk's), and their held pushes settle 0.4–0.5 s later. Measured against it: a plausible
+#: use 0.15 s (:data:`poise.control.integrated.INTEGRATED_ZMP`). Measured against it: a plausible
 #: gyro spike (1 or 2 rad/s for 50 ms) 0.6 s after the paper's push, near the limit of what the
 #: feet hold, now topples it (with 0.25 s it stood both and fell at 3 rad/s; dcm, whose plan
 #: is the same, falls at all three, as do I and LQR at 2 rad/s).

@@ -129,6 +129,9 @@ def study_lines(robustness: Mapping, sensing: Mapping, penalty: Mapping) -> list
                                    "robust-vs-penalty`)", counts["open-loop"]["runs"], counts["open-loop"]["stood"],
                                    rows))
     disagreements = penalty["robust_matched_disagreements"]
+    if not disagreements:
+        lines.append("Robust and λ-matched EPSAC had the same outcome in every paired case.")
+        return lines
     lines.append(f"Robust and λ-matched EPSAC disagreed in {len(disagreements)} of the paired cases: " + "; ".join(
         f"{d['controller']} at {d['condition']}, {d['peak_n']:g} N ({'robust stood' if not d['robust_fell'] else 'robust fell'}, "
         f"{'matched stood' if not d['matched_fell'] else 'matched fell'})" for d in disagreements) + ".")
