@@ -121,10 +121,10 @@ def test_stays_up_under_a_neck_push_that_topples_the_standing_posture() -> None:
     ({"peak_n": 120.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}, None),
 ], ids=["paper-push", "neck-120N-left"])
 def test_the_default_weights_settle_the_com_after_a_push(push: dict, settled_s: float | None) -> None:
-    """The CoM weight q_c = 5 Q regulates the CoM, not only its ZMP: after the paper's push the CoM settles within
-    1.5 s (measured 1.47; 2.88 with q_c = 0.01 Q, the CoM held near the toes for a second), and after 120 N to the
-    left at the neck no later than the open loop's, within the no-harm study's 0.05 s (0.72 against 0.91 s; 1.27
-    with q_c = 0.01 Q)."""
+    """The CoM weight q_c = 5 Q regulates the CoM, not only its ZMP (the plan at 0.1 s): after the paper's push
+    the CoM settles within 1.5 s (measured 1.38; 2.88 with q_c = 0.01 Q, the CoM held near the toes for a
+    second), and after 120 N to the left at the neck no later than the open loop's, within the no-harm study's
+    0.05 s (0.61 against 0.91 s; 1.27 with q_c = 0.01 Q)."""
     ours = sim_helpers.run("lqr", duration_s=4.0, push=push)
     assert not ours.result.fell
     if settled_s is not None:
@@ -133,3 +133,12 @@ def test_the_default_weights_settle_the_com_after_a_push(push: dict, settled_s: 
         theirs = sim_helpers.run("open-loop", duration_s=4.0, push=push)
         assert not theirs.result.fell
         assert ours.metrics["com_settling_time_s"] <= theirs.metrics["com_settling_time_s"] + SETTLING_TOLERANCE_S
+
+
+@pytest.mark.parametrize("peak_n", [60.0, 120.0])
+def test_with_stiff_joints_it_stands_a_neck_push_the_standing_posture_stands(peak_n: float) -> None:
+    """Stiff joints (the paper's assumption), 0.1 s forward at the neck: the open loop stands, and so does the LQR
+    (with its CoM plan at τ = 0.25 s and q_c = 5 Q the rigid body's rocking on its feet grew until it fell)."""
+    push = {"peak_n": peak_n, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}
+    assert not sim_helpers.run("open-loop", duration_s=4.0, push=push, actuation="stiff").result.fell
+    assert not sim_helpers.run("lqr", duration_s=4.0, push=push, actuation="stiff").result.fell

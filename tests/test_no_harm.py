@@ -99,3 +99,16 @@ def test_report_from_a_real_sweep(tmp_path: Path) -> None:
     bound = report["bound_n"]["pelvis, half-sine 0.1 s"]["0"]
     assert 250 < bound < 450  # m·ω·d/w at the pelvis: 18.1 N·s / 0.80 ≈ 22 N·s, a 350 N half sine
     assert "No case where a controller fell" in (tmp_path / "no_harm.md").read_text()
+
+
+def test_the_stiff_study_pushes_the_neck_with_stiff_joints_from_a_push_everyone_should_stand() -> None:
+    """poise sweep no-harm-stiff: every controller and the open loop, stiff joints, the neck in 8 directions, from
+    30 N (1.9 N·s; the series-elastic open loop survives 5.5 N·s backward, 10.5 forward) to beyond the largest
+    it survives there (14.4 N·s, forward-left: 240 N carries 15.3)."""
+    plan = load_sweep("no-harm-stiff")
+    scenarios = [run.scenario for run in plan.runs]
+    assert {s.actuation for s in scenarios} == {"stiff"}
+    assert {s.controller for s in scenarios} >= {"open-loop", "zmp", "attitude", "integrated", "integrated-ni"}
+    assert {s.push.body for s in scenarios} == {"neck"}
+    assert len({s.push.direction_deg for s in scenarios}) == 8
+    assert min(s.push.peak_n for s in scenarios) == 30.0 and max(s.push.impulse_ns for s in scenarios) > 14.4

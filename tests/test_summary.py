@@ -37,7 +37,8 @@ def test_readme_states_what_the_committed_no_harm_studies_measured() -> None:
     from poise.experiments.no_harm import README_BEGIN, README_END, readme_lines
     from poise.experiments.summary import generated_block
 
-    documents = [json.loads((ROOT / "docs" / "no-harm" / f"{robot}.json").read_text()) for robot in ("coman", "g1")]
+    documents = [json.loads((ROOT / "docs" / "no-harm" / f"{study}.json").read_text())
+                 for study in ("coman", "g1", "coman-stiff")]
     readme = (ROOT / "README.md").read_text()
     start, end = readme.index(README_BEGIN), readme.index(README_END) + len(README_END)
     assert readme[start:end] == generated_block(README_BEGIN, README_END, readme_lines(documents))
@@ -53,8 +54,11 @@ def test_no_harm_lines_count_each_controllers_harms() -> None:
                            "peak_n": 300.0}],
                 "bound_n": {"pelvis, half-sine 0.1 s": {"90": 400.0}}}
     (line,) = readme_lines([document])
+    assert line.startswith("On coman, in 4 runs")
     assert "zmp 0, attitude 1 times" in line and "90° 300 N (75% of the bound)" in line
     assert "later than the open loop's: attitude 0 of 1, zmp 2 of 3." in line
+    (stiff,) = readme_lines([{**document, "actuation": "stiff"}])
+    assert stiff.startswith("On coman with stiff joints, in 4 runs")
 
 
 def test_readme_states_what_the_committed_studies_measured() -> None:

@@ -111,20 +111,25 @@ class LqrParams:
             (12.7 cm ahead) for a second and settled in 2.88 s; 19 of the
             no-harm study's 104 impulsive pushes settled more than 0.05 s
             after the open loop's. q_c = 5 Q puts them at −5.8 ± 3.8j: the
-            paper's push settles in 1.47 s, none of the 104 later than the
-            open loop, with no harm and no grid capacity lost (1, 3, 5 and
-            10 Q were measured: 1.96, 1.60, 1.47, 1.34 s; 10 Q fell under
-            450 N forward-left at the pelvis, which the standing posture survives).
+            paper's push settles in 1.38 s (with the 0.1 s plan below), none
+            of the 104 later than the open loop, with no harm. With the
+            0.25 s plan, 1, 3, 5 and 10 Q settled the paper's push in 1.96,
+            1.60, 1.47 and 1.34 s; 10 Q fell under 450 N forward-left at the
+            pelvis, which the standing posture survives.
         input_weight: R on c̈² (s⁴/m²): a 1 m/s² acceleration costs as much as a
             1 cm ZMP error. The acceleration's own ZMP term (z_c/g ≈ 5 cm per
             m/s²) weighs it 25 times more (Q·(z_c/g)² ≈ 2.5e-3), so R only
             regularises (R = 1e-3, with q_c = 0.01 Q, fell under the paper's push).
         margin_m: the ZMP is kept this far inside the polygon's bounding box
             (0, as the ZMP controller).
-        reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`); 0.25 s,
-            as I's and NI's ZMP loops' (:class:`~poise.control.zmp.ZmpParams`; 0.1 s fell,
-            before the saturated τ below, under a 200 N push backward at the pelvis that
-            the standing posture survives, and settled slower).
+        reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`); 0.1 s,
+            as the ZMP and DCM controllers'. Measured on COMAN with q_c = 5 Q: with
+            0.25 s, stiff joints (the paper's assumption) fell under neck pushes the
+            standing posture stands (60 and 120 N forward, 90 N backward and on the
+            diagonals: the rigid body's rocking on its feet grew); with 0.1 s they
+            stand them and settle in 0.2–0.9 s, and the series-elastic COMAN still
+            stands 450 N forward-left and 200 N backward at the pelvis (with
+            q_c = 0.01 Q, 0.1 s had fallen under that backward push).
         max_com_lead_m: the plan's anti-windup bound (m).
         saturated_time_constant_s: τ of the CoM plan while the ankles are
             saturated, 0.5 s, as :class:`~poise.control.dcm.DcmParams`'s (measured
@@ -139,7 +144,7 @@ class LqrParams:
     com_weight: float = 5.0
     input_weight: float = 1e-4
     margin_m: float = 0.0
-    reference_time_constant_s: float = 0.25
+    reference_time_constant_s: float = 0.1
     max_com_lead_m: float = 0.02
     saturated_time_constant_s: float | None = 0.5
     tolerance: float = 1e-12

@@ -236,9 +236,10 @@ def no_harm_report(db_path: str | Path, out_dir: str | Path) -> list[Path]:
     rows = read_rows(db_path)
     analysis = analyse(rows)
     robot = single_robot(rows, NoHarmError)
+    actuations = sorted({str(r["actuation"]) for r in rows})
     bounds = physical_bounds(robot, analysis, rows)
     return write_study(out_dir, "no_harm", lambda png: figure(rows, analysis, bounds, png), markdown(analysis, bounds),
-                       {"robot": robot, **analysis, "bound_n": bounds})
+                       {"robot": robot, "actuation": ", ".join(actuations), **analysis, "bound_n": bounds})
 
 
 #: The README's block of the no-harm studies' findings (docs/no-harm/<robot>.json, a test checks it).
@@ -263,8 +264,9 @@ def readme_lines(documents: Sequence[Mapping[str, object]]) -> list[str]:
                           if h["controller"] != "compliant")
         slower = ", ".join(f"{c} {summary[c]['settled_slower']} of {summary[c]['settled_both']}"
                            for c in sorted(summary, key=lambda c: (summary[c]["settled_slower"], c)))
-        lines.append(f"On {document['robot']}, in {document['cases']} runs set against the open loop's on the same "
-                     f"push, controllers fell where the open loop stood: {counts} times"
+        joints = " with stiff joints" if document.get("actuation") == "stiff" else ""
+        lines.append(f"On {document['robot']}{joints}, in {document['cases']} runs set against the open loop's on the "
+                     f"same push, controllers fell where the open loop stood: {counts} times"
                      + (f"; besides the compliant stabilizer's: {harms}" if harms else "") + ". After the half-sine "
                      f"pushes both stood, the CoM settled more than {SETTLING_TOLERANCE_S:g} s later than the open "
                      f"loop's: {slower}.")
