@@ -134,11 +134,3 @@ def test_the_default_weights_settle_the_com_after_a_push(push: dict, settled_s: 
         assert not theirs.result.fell
         assert ours.metrics["com_settling_time_s"] <= theirs.metrics["com_settling_time_s"] + SETTLING_TOLERANCE_S
 
-
-@pytest.mark.parametrize("peak_n", [60.0, 120.0])
-def test_with_stiff_joints_it_stands_a_neck_push_the_standing_posture_stands(peak_n: float) -> None:
-    """Stiff joints (the paper's assumption), 0.1 s forward at the neck: the open loop stands, and so does the LQR
-    (with its CoM plan at τ = 0.25 s and q_c = 5 Q the rigid body's rocking on its feet grew until it fell)."""
-    push = {"peak_n": peak_n, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}
-    assert not sim_helpers.run("open-loop", duration_s=4.0, push=push, actuation="stiff").result.fell
-    assert not sim_helpers.run("lqr", duration_s=4.0, push=push, actuation="stiff").result.fell

@@ -112,13 +112,22 @@ def test_the_zmp_controller_settles_sideways_no_slower_than_standing_still(push:
     assert ours.metrics["com_settling_time_s"] <= theirs.metrics["com_settling_time_s"] + SETTLING_TOLERANCE_S
 
 
-@pytest.mark.parametrize("controller", ["integrated", "integrated-ni"])
-@pytest.mark.parametrize("push", [{"peak_n": 30.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0},
-                                  {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}],
-                         ids=["neck-30N-backward", "neck-60N-forward"])
+#: (controller, push) with stiff joints (the paper's assumption): small neck pushes the open loop stands, under
+#: which the rigid body's rocking on its feet, fed by the controller, once grew until it tipped over: I and NI with
+#: their ZMP loops' CoM plan at τ = 0.25 s, the LQR with it at 0.25 s and q_c = 5 Q.
+STIFF_CASES = [
+    ("integrated", {"peak_n": 30.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}),
+    ("integrated", {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}),
+    ("integrated-ni", {"peak_n": 30.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}),
+    ("integrated-ni", {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}),
+    ("lqr", {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}),
+    ("lqr", {"peak_n": 120.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}),
+]
+
+
+@pytest.mark.parametrize(("controller", "push"), STIFF_CASES,
+                         ids=[f"{c}-neck-{p['peak_n']:g}N-{p.get('direction_deg', 0):g}" for c, p in STIFF_CASES])
 def test_with_stiff_joints_a_push_the_standing_posture_survives_is_survived(controller: str, push: dict) -> None:
-    """Stiff joints (the paper's assumption): the open loop stands these small neck pushes, and so do I and NI
-    (with their ZMP loops' CoM plan at τ = 0.25 s they fell: the rigid body's rocking on its feet, fed by the
-    plan and the trunk loops, grew until it tipped over)."""
+    """Stiff joints: the open loop stands this push, and so does the controller."""
     assert not run("open-loop", duration_s=4.0, push=push, actuation="stiff").result.fell
     assert not run(controller, duration_s=4.0, push=push, actuation="stiff").result.fell

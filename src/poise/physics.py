@@ -115,8 +115,8 @@ def held_force_onset_bound_n(mass_kg: float, com_height_m: float, edge_distance_
     """
     if not (ramp_s >= 0.0 and delay_s >= 0.0):
         raise ValueError(f"ramp_s and delay_s must be >= 0; got {ramp_s!r}, {delay_s!r}")
-    omega_t = pendulum_rate(com_height_m) * ramp_s
+    omega = pendulum_rate(com_height_m)
+    omega_t = omega * ramp_s
     ramp_gain = omega_t / -math.expm1(-omega_t) if omega_t > 0.0 else 1.0
-    onset = (held_force_bound_n(mass_kg, edge_distance_m, push_height_m)
-             * math.exp(-pendulum_rate(com_height_m) * delay_s) * ramp_gain)
+    onset = held_force_bound_n(mass_kg, edge_distance_m, push_height_m) * math.exp(-omega * delay_s) * ramp_gain
     return min(onset, held_force_bound_n(mass_kg, edge_distance_m + opposite_edge_m, push_height_m))

@@ -75,8 +75,11 @@ class ZmpParams:
         max_acceleration_m_s2: CoM acceleration bound (|c̈| ≤ 0.5 g).
         zmp_feedback: ``"model"`` or ``"measured"`` (see the module docstring).
         reference_time_constant_s: τ of the CoM plan (:mod:`poise.control.plan`);
-            0.25 s measured best over τ ∈ {0, 0.1, 0.25} for the impulse
-            capacity at the neck and the pelvis and the soft push.
+            0.25 s here, the best of τ ∈ {0, 0.1, 0.25} for the impulse
+            capacity at the neck and the pelvis and the soft push before the
+            saturated τ below; the shipped loops relax faster with it
+            (:data:`ZMP_CONTROLLER` 0.1 s, I's and NI's
+            :data:`~poise.control.integrated.INTEGRATED_ZMP` 0.15 s).
         max_com_lead_m: the plan's anti-windup bound (m).
         saturated_time_constant_s: τ of the CoM plan while the ankles are
             saturated (:meth:`~poise.control.base.Stabilizer.ankles_saturated`),
