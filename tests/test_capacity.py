@@ -1,4 +1,4 @@
-"""Tests of poise.experiments.capacity: bisection, the ankle bound, and `poise capacity`."""
+"""Tests of poise.experiments.capacity: the threshold search, the ankle bound, and `poise capacity`."""
 
 from __future__ import annotations
 
@@ -17,8 +17,8 @@ SQUARE = np.array([[-0.07, -0.12], [0.13, -0.12], [0.13, 0.12], [-0.07, 0.12]])
 
 
 @pytest.mark.parametrize("threshold", [0.0, 3.3, 11.46, 39.99])
-def test_bisection_finds_a_known_threshold(threshold: float) -> None:
-    """With survival below a known impulse, the scan and bisection return it to within the tolerance, from below."""
+def test_the_search_finds_a_known_threshold(threshold: float) -> None:
+    """With survival below a known impulse, the scan and the fine search return it to within the tolerance, from below."""
     calls = []
 
     def survives(j: float) -> bool:
@@ -27,7 +27,7 @@ def test_bisection_finds_a_known_threshold(threshold: float) -> None:
 
     found = first_failure_threshold(survives, 2.0, 40.0, 0.25)
     assert threshold - 0.25 <= found <= threshold
-    assert len(calls) <= math.ceil(threshold / 2.0) + 1 + math.ceil(math.log2(2.0 / 0.25))
+    assert len(calls) <= math.ceil(threshold / 2.0) + 1 + 2 * 2.0 / 0.25  # the scan, then two steps finely
 
 
 def test_a_survival_window_above_a_failure_is_not_the_capacity() -> None:
@@ -36,7 +36,14 @@ def test_a_survival_window_above_a_failure_is_not_the_capacity() -> None:
     assert 11.65 <= found <= 11.9
 
 
-def test_bisection_returns_the_top_when_everything_survives() -> None:
+def test_a_fall_between_two_scanned_sizes_that_stood_is_found() -> None:
+    """Measured on a variant of the integrated controller: it fell at 12.5 and 13.5 N·s and stood at 12 and 14;
+    a scan in 2 N·s steps saw only the stands, and the bisection above 14 reported 14.0."""
+    found = first_failure_threshold(lambda j: j <= 12.25 or 13.75 <= j <= 15.0, 2.0, 40.0, 0.25)
+    assert found == pytest.approx(12.25)
+
+
+def test_the_search_returns_the_top_when_everything_survives() -> None:
     """A controller that survives the largest tested push gets that value, not more."""
     assert first_failure_threshold(lambda j: True, 2.0, 40.0, 0.5) == 40.0
 
@@ -75,7 +82,7 @@ def test_capacity_command_writes_the_map(tmp_path: Path) -> None:
     # the point mass's impulse (ℓ the CoM's distance to the edge) — the rigid robot's own numbers.
     factor = rigid_rocking_factor()
     for measured, bound in zip((forward, backward), data["finite_push_bound_ns"]):
-        assert measured <= factor * bound + 2.0  # the bisection's tolerance
+        assert measured <= factor * bound + 2.0  # the search's tolerance
     assert data["ankle_bound_ns"][0] > data["ankle_bound_ns"][1]  # more foot ahead of the ankle than behind
     assert (out / "capacity.png").read_bytes()[:4] == b"\x89PNG"
 

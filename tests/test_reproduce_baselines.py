@@ -23,7 +23,7 @@ COST = {"mean_us": 51000.0, "median_us": 17000.0, "max_us": 99000.0, "real_time_
 def test_baselines_add_dcm_and_the_planner_to_the_capacity_controllers_and_the_count() -> None:
     assert capacity_controllers(False) == CAPACITY_CONTROLLERS
     assert capacity_controllers(True) == CAPACITY_CONTROLLERS + ("dcm", "predictive-sampling")
-    per_controller = CAPACITY_DIRECTIONS + len(HELD_PUSH_POINTS) + 1  # the bisections and the cost-per-tick run
+    per_controller = CAPACITY_DIRECTIONS + len(HELD_PUSH_POINTS) + 1  # the searches and the cost-per-tick run
     assert task_count(False, True) - task_count(False) == len(BASELINE_CONTROLLERS) * per_controller
     assert task_count(True) == len({s.model_dump_json() for _, _, s in reproduce.plan(True)})
 
@@ -53,7 +53,7 @@ def test_progress_counts_every_task_of_a_full_run_with_the_baselines(monkeypatch
 
 
 def test_pooled_maps_are_the_maps_one_at_a_time(monkeypatch: pytest.MonkeyPatch) -> None:
-    """capacity_maps splits its bisections back into one map per request, in order."""
+    """capacity_maps splits its searches back into one map per request, in order."""
     from poise.experiments import capacity
     from poise.experiments.capacity import CapacitySettings, capacity_map
 

@@ -386,12 +386,12 @@ def build_parser() -> argparse.ArgumentParser:
     capacity.add_argument("--controller", default="integrated", help="controller name(s), comma separated")
     capacity.add_argument("--directions", type=int, default=16, help="number of directions (default: 16)")
     capacity.add_argument("--profile", choices=("half-sine", "constant"), default="half-sine",
-                          help="a short half-sine push (bisected in N·s) or a constant one held --hold s (in N)")
+                          help="a short half-sine push (searched in N·s) or a constant one held --hold s (in N)")
     capacity.add_argument("--duration", type=float, default=0.1, help="half-sine push duration, s (default: 0.1)")
     capacity.add_argument("--hold", type=float, default=2.0, help="how long a constant push is held, s (default: 2)")
     capacity.add_argument("--body", help="push point or body (default: the robot's, the neck)")
     capacity.add_argument("--tolerance", type=float,
-                          help="bisection tolerance: N·s for a half sine (default 0.5), N for a constant push (default 2)")
+                          help="the threshold's resolution: N·s for a half sine (default 0.5), N for a constant push (default 2)")
     capacity.add_argument("--workers", type=int, help="processes (default: one per core)")
     capacity.add_argument("--out", default="out/capacity", help="output directory (default: out/capacity)")
     capacity.set_defaults(handler=_cmd_capacity)

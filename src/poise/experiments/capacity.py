@@ -4,7 +4,8 @@ Two kinds of push (``CapacitySettings.profile``):
 
 - ``half-sine``: for each direction θ the impulse J = 2·F·T/π (N·s) of a
   short push (default 0.1 s at the neck) is raised in steps until a push
-  topples the robot, then bisected between the last survived and that one
+  topples the robot, then tried at every multiple of the tolerance over the
+  last two steps below it: the last one survived before the first fall
   (:func:`first_failure_threshold`);
 - ``constant``: the force held for ``hold_s`` (default 2 s, 20 ms ramps), the
   same way, in newtons.
@@ -55,21 +56,21 @@ FloatArray = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class CapacitySettings:
-    """What is bisected, and how finely.
+    """What is searched, and how finely.
 
     Attributes:
-        profile: ``half-sine`` (a short push, bisected in impulse) or
-            ``constant`` (a held push, bisected in force).
+        profile: ``half-sine`` (a short push, searched in impulse) or
+            ``constant`` (a held push, searched in force).
         duration_s: the half sine's duration (s).
         hold_s: how long a constant push is held (s).
         ramp_s: a constant push's ramps at both ends (s).
         body: where it is applied (a push point or body name; None: the robot's default, the neck).
         at_s: push onset (s).
         settle_s: simulated time after the push ends, for a fall to happen (s).
-        tolerance_ns: bisection tolerance of a half sine (N·s).
-        scan_step_ns: the upward scan's step before the bisection (N·s).
+        tolerance_ns: the resolution of a half sine's threshold (N·s).
+        scan_step_ns: the upward scan's step before the fine search (N·s).
         max_impulse_ns: the largest half sine tried (N·s).
-        tolerance_n: bisection tolerance of a constant push (N).
+        tolerance_n: the resolution of a constant push's threshold (N).
         scan_step_n: the upward scan's step of a constant push (N).
         max_force_n: the largest constant push tried (N).
     """
@@ -96,7 +97,7 @@ class CapacitySettings:
 
     @property
     def unit(self) -> str:
-        """What is bisected: ``N·s`` (impulse) or ``N`` (force)."""
+        """What is searched: ``N·s`` (impulse) or ``N`` (force)."""
         return "N·s" if self.profile == "half-sine" else "N"
 
 
@@ -108,26 +109,31 @@ def peak_for_impulse(impulse_ns: float, duration_s: float) -> float:
 def first_failure_threshold(survives: Callable[[float], bool], step: float, high: float, tolerance: float) -> float:
     r"""The largest x below the first push that topples the robot, scanning up from 0, to ``tolerance``.
 
-    Survival need not be monotonic in the push: measured, the integrated
-    controller fell at 12.5 and 13.5 N·s forward at the neck and stood at
-    15 N·s (a plain bisection from [0, 40] returned 15.6). Sizes are tried in
-    ``step``\s up to ``high``; between the last one survived and the first
-    that toppled it the threshold is bisected to ``tolerance``. ``high`` is
+    Survival need not be monotonic in the push near the capacity: measured, the
+    integrated controller fell at 12.5 and 13.5 N·s forward at the neck and
+    stood at 15 N·s (a plain bisection from [0, 40] returned 15.6), and with its
+    roll loop measured from the soles and a CoM plan of 0.15 s it stood at 14
+    N·s after falling at 12.5 and 13.5 (a bisection after a scan in 2 N·s steps
+    returned 14.0). Sizes are
+    tried in ``step``\s up to ``high`` until one topples the robot, at f; then
+    every multiple of ``tolerance`` above f − 2·``step`` is tried in turn, and
+    the last one survived before the first fall is returned. A window of falls
+    narrower than a step, more than two steps below f, goes unseen. ``high`` is
     returned if every size up to it is survived.
     """
-    low, size = 0.0, min(step, high)
+    survived, size = 0.0, min(step, high)
     while survives(size):
         if size >= high:
             return high
-        low, size = size, min(size + step, high)
-    high = size
-    while high - low > tolerance:
-        middle = 0.5 * (low + high)
-        if survives(middle):
-            low = middle
-        else:
-            high = middle
-    return low
+        survived, size = size, min(size + step, high)
+    low = max(0.0, size - 2.0 * step)
+    last = low
+    for k in range(1, math.ceil((size - low) / tolerance - 1e-9)):
+        candidate = low + k * tolerance
+        if not (math.isclose(candidate, survived) or survives(candidate)):
+            break
+        last = candidate
+    return last
 
 
 def push_section(size: float, direction_deg: float, settings: CapacitySettings) -> dict[str, object]:
@@ -247,9 +253,9 @@ def capacity_maps(robot: str, controllers: list[str], requests: list[tuple[int, 
                   progress: Callable[[int, int], None] | None = None) -> list[dict[str, object]]:
     """One capacity map per ``(directions, settings)`` request, every map's trials in one pool of processes.
 
-    A slow controller's bisections of different maps then run side by side
+    A slow controller's searches of different maps then run side by side
     instead of one map after the other. ``progress(done, total)`` counts the
-    (controller, direction) bisections of all the maps together.
+    (controller, direction) searches of all the maps together.
     """
     tasks = [(robot, c, float(d), settings) for directions, settings in requests
              for c in controllers for d in _directions_deg(directions)]
@@ -283,7 +289,7 @@ def capacity_map(robot: str, controllers: list[str], directions: int, settings: 
 
 def _map_document(robot: str, controllers: list[str], directions: int, settings: CapacitySettings,
                   values: list[float]) -> dict[str, object]:
-    """A map's JSON from its bisections' ``values``, controller by controller, direction by direction."""
+    """A map's JSON from its searches' ``values``, controller by controller, direction by direction."""
     directions_deg = _directions_deg(directions)
     per_controller = {c: values[k * directions:(k + 1) * directions] for k, c in enumerate(controllers)}
     geometry = support_geometry(robot, settings.body)

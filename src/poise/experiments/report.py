@@ -274,7 +274,7 @@ def write_report(reproduction, document: dict[str, object], out_dir: Path, quick
         extra = "; <code>poise reproduce --baselines</code> adds dcm and the predictive-sampling planner"
         parts.append("<h2>Beyond the paper: push-recovery capacity</h2>"
                      f"<p>The largest half-sine push of {data['push']['duration_s']:g} s at the neck each controller "
-                     f"survives, bisected to {data['tolerance_ns']:g} N·s in {len(data['directions_deg'])} directions "
+                     f"survives, to {data['tolerance_ns']:g} N·s in {len(data['directions_deg'])} directions "
                      "(0° forward, 90° to the left), in N·s. <code>poise capacity</code> draws finer maps"
                      f"{'' if 'predictive-sampling' in data['controllers'] else extra}.</p>"
                      f"<table><tr><th>controller</th>{heads}</tr>{rows}"
@@ -294,7 +294,7 @@ def write_report(reproduction, document: dict[str, object], out_dir: Path, quick
         first = next(iter(reproduction.held.values()))
         parts.append("<h2>Beyond the paper: sustained pushes</h2>"
                      f"<p>The largest constant force held {first['push']['duration_s']:g} s forward "
-                     f"({first['push']['ramp_s'] * 1000:g} ms ramps), bisected to {first['tolerance_n']:g} N, beside "
+                     f"({first['push']['ramp_s'] * 1000:g} ms ramps), to {first['tolerance_n']:g} N, beside "
                      "what the feet allow a still CoM (m·g·d/h). <code>poise capacity --profile constant</code> "
                      f"maps every direction.</p><table><tr><th>controller</th>{heads}</tr>{rows}{bound_rows}</table>")
     info = next(iter(reproduction.outcomes.values())).result.info

@@ -111,7 +111,7 @@ def capacity_requests() -> list[tuple[int, CapacitySettings]]:
 
 def task_count(quick: bool, baselines: bool = False) -> int:
     """What ``progress`` of :func:`run_all` counts to: the distinct runs, then (full runs) per capacity
-    controller its bisections (a direction of a map each) and its cost-per-tick run."""
+    controller its threshold searches (a direction of a map each) and its cost-per-tick run."""
     runs = len({scenario.model_dump_json() for _, _, scenario in plan(quick)})
     if quick:
         return runs
@@ -144,7 +144,7 @@ def run_all(quick: bool = False, workers: int | None = None,
     """Run the plan, the same scenario only once whatever the figures that share it.
 
     ``progress(done, total)`` counts the runs, then (full runs) the capacity
-    maps' bisections and the cost-per-tick runs after them: one count from 1
+    maps' searches and the cost-per-tick runs after them: one count from 1
     to :func:`task_count`. ``baselines`` adds :data:`BASELINE_CONTROLLERS` to a
     full run's capacity controllers (a quick run has none: ValueError).
     """
