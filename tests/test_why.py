@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from poise.experiments.why import ball_transfer, fall_story, rocking_share, why
+from poise.experiments.why import ball_transfer, fall_story, late_rocking, rocking_share, why
 from sim_helpers import PAPER_PUSH, run
 
 
@@ -31,3 +31,28 @@ def test_the_ball_passes_between_its_momentum_and_twice_it() -> None:
     assert 0.0 <= restitution <= 1.0
     assert abs(transferred - 10.0 * (1.0 + restitution)) < 1.5  # a heavy target: J ≈ m·v·(1 + e)
     assert "the ball passed" in why("fell", True, outcome)
+
+
+def test_late_rocking_tells_rocking_feet_from_still_ones() -> None:
+    """After the paper's push the stiff ZMP controller's feet rock heel to toe to the end of the run (its CoM never
+    settles); with series-elastic joints they are still long before the end."""
+    rocking = run("zmp", 4.0, actuation="stiff", push={**PAPER_PUSH, "body": "neck"})
+    assert not rocking.result.fell
+    pitch, hz = (float(x) for x in re.search(r"rocked ±([\d.]+)° in pitch .* at ([\d.]+) Hz",
+                                            late_rocking(rocking)).groups())
+    assert pitch >= 0.5 and 1.0 <= hz <= 6.0
+    assert rocking.metrics["com_settling_time_s"] > 2.0
+    still = run("zmp", 4.0, push={**PAPER_PUSH, "body": "neck"})
+    assert "soles were still" in late_rocking(still)
+    assert still.metrics["com_settling_time_s"] < 2.0
+
+
+def test_a_fall_the_landing_left_too_little_energy_for_names_the_joints_energy() -> None:
+    """The stiff attitude controller after the paper's push: the landing on its soles leaves less than tipping over
+    the heels costs, yet it goes over them; the story says how much its joints put back in."""
+    outcome = run("attitude", 4.0, actuation="stiff", push={**PAPER_PUSH, "body": "neck"})
+    assert outcome.result.fell
+    story = fall_story(outcome)
+    left, barrier, raised = (float(x) for x in re.search(
+        r"left ([\d.]+) J, against the ([\d.]+) J .* raised the energy to ([\d.]+) J", story).groups())
+    assert left < barrier < raised

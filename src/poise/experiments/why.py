@@ -3,7 +3,8 @@
 Every sentence is built from the run's log and the physical bounds of
 :mod:`poise.physics`, never written by hand: how and when a robot fell (it
 rocked onto one edge of its feet, then over the other), how much of a
-torso's turn was the whole body rocking on its soles, how close the
+torso's turn was the whole body rocking on its soles, whether the feet
+still rocked heel to toe when the run ended, how close the
 disturbance came to what feet-flat balance can take, what the ball passed to
 the robot, and whether the joints needed more torque than the motors have.
 """
@@ -89,9 +90,13 @@ def rebound_energy(outcome: RunOutcome) -> str:
     lost = energy[first] - energy[settled]
     way_back = (f"the way back and the landing on its soles took {lost:.2f} J" if lost >= 0.0 else
                 f"on the way back its motors added {-lost:.2f} J")
-    return (f"at its first turn it had {energy[first]:.2f} J above standing; {way_back} and left "
-            f"{energy[settled]:.2f} J, against the {barrier:.2f} J that tips it over the other edge, "
-            f"{100 * d:.0f} cm from the CoM")
+    story = (f"at its first turn it had {energy[first]:.2f} J above standing; {way_back} and left "
+             f"{energy[settled]:.2f} J, against the {barrier:.2f} J that tips it over the other edge, "
+             f"{100 * d:.0f} cm from the CoM")
+    if energy[settled] < barrier:  # it went over all the same: its joints put the rest in
+        peak = settled + int(np.argmax(energy[settled:]))
+        story += f"; then its joints raised the energy to {energy[peak]:.2f} J by {time_s[peak]:.2f} s"
+    return story
 
 
 def rocking_share(outcome: RunOutcome) -> str:
@@ -103,6 +108,28 @@ def rocking_share(outcome: RunOutcome) -> str:
     tilt = math.degrees(float(log["support_tilt_est_rad"][after][peak, 0]))
     return (f"at its peak the torso had turned {pitch[peak]:+.1f}°, of which {tilt:+.1f}° was the soles tilting "
             f"(the whole body rocking on its feet)")
+
+
+#: Soles that swing less than this (deg, half their peak-to-peak tilt) are still.
+STILL_SOLES_DEG = 0.25
+
+
+def late_rocking(outcome: RunOutcome, window_s: float = 1.0) -> str:
+    """How the soles moved in the run's last ``window_s``: their tilt's half peak-to-peak in pitch and roll
+    (the estimator's ``support_tilt_est_rad``) and its frequency (crossings of the window's mean)."""
+    log = outcome.result.log
+    time = log["time_s"]
+    last = time >= time[-1] - window_s
+    tilt = np.degrees(log["support_tilt_est_rad"][last])
+    swing = 0.5 * (tilt.max(axis=0) - tilt.min(axis=0))
+    if swing.max() < STILL_SOLES_DEG:
+        return f"in the run's last {window_s:g} s its soles were still (within ±{STILL_SOLES_DEG:g}°)"
+    axis = int(np.argmax(swing))
+    centred = tilt[:, axis] - tilt[:, axis].mean()
+    crossings = int(np.count_nonzero(np.signbit(centred[1:]) != np.signbit(centred[:-1])))
+    span = float(time[last][-1] - time[last][0])
+    return (f"in the run's last {window_s:g} s its soles still rocked ±{swing[0]:.1f}° in pitch and "
+            f"±{swing[1]:.1f}° in roll at {0.5 * crossings / span:.1f} Hz (the whole body on the edges of its feet)")
 
 
 def disturbance_share(outcome: RunOutcome) -> str:
@@ -163,6 +190,7 @@ def why(metric: str, paper: float | bool, outcome: RunOutcome) -> str:
         edge = f"{margin:.0f} mm inside" if margin >= 0 else f"{-margin:.0f} mm beyond"
         facts.append(f"the CoM moved up to {100 * m['com_dev_max_m']:.1f} cm and the measured ZMP came {edge} the "
                      f"polygon's edge; settled in {m['com_settling_time_s']:.2f} s")
+        facts.append(late_rocking(outcome))
     elif metric == "com_final_offset_m":
         facts.append(f"final CoM offset {1000 * m['com_final_offset_m']:+.1f} mm")
     else:
