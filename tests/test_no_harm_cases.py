@@ -114,12 +114,17 @@ def test_the_zmp_controller_settles_sideways_no_slower_than_standing_still(push:
 
 #: (controller, push) with stiff joints (the paper's assumption): small neck pushes the open loop stands, under
 #: which the rigid body's rocking on its feet, fed by the controller, once grew until it tipped over: I and NI with
-#: their ZMP loops' CoM plan at τ = 0.25 s, the LQR with it at 0.25 s and q_c = 5 Q.
+#: their ZMP loops' CoM plan at τ = 0.25 s, the LQR with it at 0.25 s and q_c = 5 Q; on the neck's diagonals I and
+#: NI with their roll loops measuring the torso from the vertical (the body rolling on its feet read as the torso's),
+#: and NI at 150 N forward-right with its roll loop from the soles but its CoM plan at 0.15 s.
 STIFF_CASES = [
     ("integrated", {"peak_n": 30.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}),
     ("integrated", {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}),
     ("integrated-ni", {"peak_n": 30.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}),
     ("integrated-ni", {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}),
+    ("integrated", {"peak_n": 150.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 45.0}),
+    ("integrated-ni", {"peak_n": 120.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 135.0}),
+    ("integrated-ni", {"peak_n": 150.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 315.0}),
     ("lqr", {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}),
     ("lqr", {"peak_n": 120.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}),
 ]

@@ -29,7 +29,19 @@ forward 25–33° while the ZMP loop held the 73 N push of Fig. 4 at the pelvis,
 and the robot fell; with these settings it holds that push with the CoM
 within 1 cm. The 10 rad/s² bound (60 before) kept the G1's trunk from braking
 so hard under a sideways push at the neck that I fell where the standing
-posture stood (capacity 0.89 of its; 1.02 with the bound).
+posture stood (capacity 0.89 of its; 1.02 with the bound). Their roll loop
+measures the torso from the soles (:data:`INTEGRATED_ROLL`).
+
+The ZMP loops of I and NI are the ZMP controller's (:data:`ZMP_CONTROLLER`:
+the CoM plan relaxes in 0.1 s, 0.5 s while the ankles are saturated). They had
+0.25 s first, then 0.15 s: on stiff joints, with 0.25 s, the rigid body's
+rocking heel to toe under 30 N backward and 60 N forward neck pushes grew until
+they fell, and with 0.1 s the series-elastic COMAN fell under 450 N
+forward-left at the pelvis, both pushes the standing posture stands. With the
+roll loop measured from the soles, 0.1 s stands that pelvis push (settled in
+2.25 s, the open loop 2.66 s), NI's 150 N forward-left at the neck with stiff
+joints too, and 90 N sideways at the neck settles in 0.42 s against the open
+loop's 0.75 s (1.00 s with 0.15 s; measured 2026-12-22 on the 2-vCPU machine).
 """
 
 from __future__ import annotations
@@ -42,7 +54,7 @@ from numpy.typing import NDArray
 from poise.control.attitude import FIRST_ORDER_ATTITUDE, AttitudeController, AttitudeParams
 from poise.control.base import Stabilizer
 from poise.types import BodyReference, RobotInfo, RobotState
-from poise.control.zmp import ZmpController, ZmpParams
+from poise.control.zmp import ZMP_CONTROLLER, ZmpController, ZmpParams
 from poise.epsac import RobustVia
 from poise.geometry import cross
 from poise.models import hip_compensation
@@ -53,18 +65,13 @@ FloatArray = NDArray[np.float64]
 #: The attitude loops' settings inside I and NI (see the module docstring).
 INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 
-#: The ZMP loops' settings inside I and NI: :class:`ZmpParams` with a CoM plan of τ = 0.15 s that
-#: relaxes with 0.5 s while the ankles are saturated. Measured on COMAN with stiff joints (the
-#: paper's assumption), with :class:`ZmpParams`'s 0.25 s throughout, I and NI fell under 0.1 s
-#: half sines at the neck that the standing posture stands, from 60 N forward and 30 N backward.
-#: The whole rigid body rocked on its feet, heel to toe; the ZMP controller alone, and I's trunk loops
-#: alone, each kept that rocking going (the soles tilting about 1° for the rest of the run), and
-#: together they fell. With 0.15 s they stand every neck push the open loop stands (30–90 N
-#: backward, 30–120 N forward) and the paper's 180 N too, still rocking; with 0.2 s they fell at
-#: 30 and 60 N. With 0.1 s (the ZMP controller's, with the saturated 0.5 s, 1 s or none) the
-#: series-elastic COMAN fell under 450 N forward-left at the pelvis, which the standing posture
-#: survives and 0.15 s stands.
-INTEGRATED_ZMP = ZmpParams(reference_time_constant_s=0.15, saturated_time_constant_s=0.5)
+#: Their roll loop measures the torso from the soles (``from_soles``), as the attitude controller's loops do.
+#: Measured on COMAN with stiff joints (the paper's assumption), 0.1 s half sines on the neck's diagonals that the
+#: standing posture stands: measuring from the vertical, the loop read the whole body rolling on the feet's outer
+#: edges as the torso's roll and turned the trunk against it, and I fell under 120 and 150 N forward-left and
+#: forward-right, NI under 120 N on all four diagonals and 150 N forward (the no-harm-stiff study, 2026-12-15);
+#: from the soles, with the CoM plan of 0.15 s they then had, I stood all of them and NI all but 150 N forward.
+INTEGRATED_ROLL = replace(INTEGRATED_ATTITUDE, from_soles=True)
 
 
 class IntegratedNoCompensation(Stabilizer):
@@ -73,16 +80,18 @@ class IntegratedNoCompensation(Stabilizer):
     name = "integrated-ni"
     compensate = False
 
-    def __init__(self, zmp: ZmpParams | None = None, attitude: AttitudeParams | None = None) -> None:
+    def __init__(self, zmp: ZmpParams | None = None, attitude: AttitudeParams | None = None,
+                 roll: AttitudeParams | None = None) -> None:
         super().__init__()
-        self.zmp = ZmpController(zmp or INTEGRATED_ZMP)
-        self.attitude = AttitudeController(attitude or INTEGRATED_ATTITUDE)
+        self.zmp = ZmpController(zmp or ZMP_CONTROLLER)
+        self.attitude = AttitudeController(attitude or INTEGRATED_ATTITUDE, roll or INTEGRATED_ROLL)
 
     @classmethod
     def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "IntegratedNoCompensation":
         """Default parameters but the SVD extension's strength (and how it acts) in all four loops."""
-        return cls(zmp=replace(INTEGRATED_ZMP, robust=strength, robust_via=via),
-                   attitude=replace(INTEGRATED_ATTITUDE, robust=strength, robust_via=via))
+        return cls(zmp=replace(ZMP_CONTROLLER, robust=strength, robust_via=via),
+                   attitude=replace(INTEGRATED_ATTITUDE, robust=strength, robust_via=via),
+                   roll=replace(INTEGRATED_ROLL, robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
         for part in (self.zmp, self.attitude):

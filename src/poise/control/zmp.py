@@ -78,8 +78,7 @@ class ZmpParams:
             0.25 s here, the best of τ ∈ {0, 0.1, 0.25} for the impulse
             capacity at the neck and the pelvis and the soft push before the
             saturated τ below; the shipped loops relax faster with it
-            (:data:`ZMP_CONTROLLER` 0.1 s, I's and NI's
-            :data:`~poise.control.integrated.INTEGRATED_ZMP` 0.15 s).
+            (:data:`ZMP_CONTROLLER`, 0.1 s, which I and NI run too).
         max_com_lead_m: the plan's anti-windup bound (m).
         saturated_time_constant_s: τ of the CoM plan while the ankles are
             saturated (:meth:`~poise.control.base.Stabilizer.ankles_saturated`),
@@ -148,8 +147,8 @@ class ZmpAxis:
 #: survives the feet rocked from one edge to the other at 4 Hz for 2 s (200 N at the pelvis: the
 #: hips commanded ±3 cm, the CoM settled in 1.84 s against the open loop's 0.83 s); with τ = 0.1 s
 #: it settles in 0.87 s. With 0.1 s throughout it fell under 200 N backward at the pelvis, which
-#: the standing posture survives; relaxing with 0.5 s while saturated it stands (2.15 s). I and NI
-#: use 0.15 s (:data:`poise.control.integrated.INTEGRATED_ZMP`). Measured against it: a plausible
+#: the standing posture survives; relaxing with 0.5 s while saturated it stands (2.15 s). I's and
+#: NI's ZMP loops run it too (:mod:`poise.control.integrated`). Measured against it: a plausible
 #: gyro spike (1 or 2 rad/s for 50 ms) 0.6 s after the paper's push, near the limit of what the
 #: feet hold, now topples it (with 0.25 s it stood both and fell at 3 rad/s; dcm, whose plan
 #: is the same, falls at all three, as do I and LQR at 2 rad/s).
