@@ -94,3 +94,18 @@ def test_from_soles_a_body_rocking_as_one_piece_is_no_error_and_the_roll_loop_fe
     assert seed.step(state(0.005, rock, 0.0)).torso_pitch_acceleration_rad_s2 < -0.1  # turning the trunk back
     turning = shipped.step(state(0.010, 0.0, 0.5))  # the trunk rolling at 0.5 rad/s
     assert turning.torso_roll_rate_rad_s == 0.0 and turning.torso_roll_acceleration_rad_s2 == 0.0
+
+
+def test_the_roll_loop_without_its_integral_action_settles_a_sideways_push_sooner() -> None:
+    """60 N for 0.1 s to the left at the neck: with the roll loop's 0.5 Hz input-disturbance estimate the attitude
+    controller's CoM settled in 1.06 s, without it (shipped) in 0.78 s (the standing posture: 0.47 s)."""
+    import poise
+    from poise.config import build_scenario
+
+    push = {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}
+    shipped = run("attitude", duration_s=4.0, push=push)
+    scenario = build_scenario({"robot": "coman", "controller": "attitude", "duration_s": 4.0, "push": push}, "test")
+    integral = poise.run(scenario, AttitudeController(ATTITUDE_PITCH, replace(ATTITUDE_ROLL, input_disturbance_hz=0.5)))
+    assert ATTITUDE_ROLL.input_disturbance_hz is None
+    assert not shipped.result.fell and not integral.result.fell
+    assert shipped.metrics["com_settling_time_s"] < integral.metrics["com_settling_time_s"] - 0.15

@@ -166,8 +166,15 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: sensing study), one of twelve 160 N neck pushes the standing posture survives
 #: topples it 2 s after the push (the trunk's return overshoots upright to −18°
 #: and carries the CoM over the heels), where τ_r = 0.3 s stands all twelve.
+#:
+#: The roll loop has no input-disturbance estimate (its integral action): with the 0.5 Hz one the
+#: CoM settled after the standing posture's in 47 of the no-harm study's 104 half-sine pushes on
+#: COMAN, without it in 43 (60 N sideways at the neck: 0.78 s against 1.06 s; the standing posture
+#: 0.47 s), with no new harm on COMAN, the G1 or stiff joints (2026-12-22, the 2-vCPU machine). The
+#: pitch loop keeps its own: without it 20 of 103 settle later, but the robot falls under 450 N
+#: forward-right at the pelvis, which the standing posture stands.
 ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, zmp_bound=True)
-ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False)
+ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False, input_disturbance_hz=None)
 
 
 class AttitudeAxis:
