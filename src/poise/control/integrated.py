@@ -69,8 +69,9 @@ INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 #: Measured on COMAN with stiff joints (the paper's assumption), 0.1 s half sines on the neck's diagonals that the
 #: standing posture stands: measuring from the vertical, the loop read the whole body rolling on the feet's outer
 #: edges as the torso's roll and turned the trunk against it, and I fell under 120 and 150 N forward-left and
-#: forward-right, NI under 120 N on all four diagonals and 150 N forward (the no-harm-stiff study, 2026-12-15);
-#: from the soles, with the CoM plan of 0.15 s they then had, I stood all of them and NI all but 150 N forward.
+#: forward-right, NI under 120 N on all four diagonals and 150 N forward-left and forward-right (the no-harm-stiff
+#: study, 2026-12-15); from the soles, with the CoM plan of 0.15 s they then had, I stood all of them and NI all but
+#: the two at 150 N.
 INTEGRATED_ROLL = replace(INTEGRATED_ATTITUDE, from_soles=True)
 
 

@@ -114,12 +114,12 @@ def first_failure_threshold(survives: Callable[[float], bool], step: float, high
     stood at 15 N·s (a plain bisection from [0, 40] returned 15.6), and with its
     roll loop measured from the soles and a CoM plan of 0.15 s it stood at 14
     N·s after falling at 12.5 and 13.5 (a bisection after a scan in 2 N·s steps
-    returned 14.0). Sizes are
-    tried in ``step``\s up to ``high`` until one topples the robot, at f; then
-    every multiple of ``tolerance`` above f − 2·``step`` is tried in turn, and
-    the last one survived before the first fall is returned. A window of falls
-    narrower than a step, more than two steps below f, goes unseen. ``high`` is
-    returned if every size up to it is survived.
+    returned 14.0). Sizes are tried in ``step``\s up to ``high`` until one
+    topples the robot, at f; then every multiple of ``tolerance`` above
+    f − 2·``step`` is tried in turn, and the last one survived before the first
+    fall is returned. A window of falls narrower than a step, more than two
+    steps below f, goes unseen. ``high`` is returned if every size up to it is
+    survived.
     """
     survived, size = 0.0, min(step, high)
     while survives(size):

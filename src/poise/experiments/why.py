@@ -127,7 +127,8 @@ def late_rocking(outcome: RunOutcome, window_s: float = 1.0) -> str:
     axis = int(np.argmax(swing))
     centred = tilt[:, axis] - tilt[:, axis].mean()
     crossings = int(np.count_nonzero(np.signbit(centred[1:]) != np.signbit(centred[:-1])))
-    span = float(time[last][-1] - time[last][0])
+    window = time[last]
+    span = float(window[-1] - window[0])
     return (f"in the run's last {window_s:g} s its soles still rocked ±{swing[0]:.1f}° in pitch and "
             f"±{swing[1]:.1f}° in roll at {0.5 * crossings / span:.1f} Hz (the whole body on the edges of its feet)")
 
