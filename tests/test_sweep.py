@@ -317,13 +317,16 @@ def test_ctrl_c_prints_one_line_and_no_worker_tracebacks(tmp_path: Path) -> None
     out = tmp_path / "out"
     # A terminal's child does not ignore SIGINT. This test's process sometimes does (measured in the full suite
     # under xdist: SIG_IGN at this test's start, so the child inherited it and ran all 200 runs, exit 0, or past
-    # the 60 s timeout), and an exec'd child keeps an ignored signal ignored: give it a handled one.
+    # the 60 s timeout), and an exec'd child keeps an ignored signal ignored, and a blocked one blocked: give it a
+    # handled, unblocked one.
     previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    blocked = signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     try:
         process = subprocess.Popen([sys.executable, "-m", "poise.cli", "sweep", str(sweep), "--out", str(out),
                                     "--workers", "2"], start_new_session=True, stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, text=True)
     finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         signal.signal(signal.SIGINT, previous)
     try:
         deadline = time.monotonic() + 40
@@ -341,6 +344,37 @@ def test_ctrl_c_prints_one_line_and_no_worker_tracebacks(tmp_path: Path) -> None
     assert process.returncode == 130
     assert lines[-1] == "poise: interrupted" and "Traceback" not in err
     assert len(lines) == 2 and lines[0].startswith("sweep 'seeds': 200 runs"), err  # the start line, then the one line
+
+
+class _SignalsInFinalizer:
+    """An object whose finalizer sends this process SIGINT (handled there, as a Dask future's ``__del__`` may be)."""
+
+    def __del__(self) -> None:
+        os.kill(os.getpid(), signal.SIGINT)
+        for _ in range(1000):  # bytecodes after the kill: the handler runs inside the finalizer
+            pass
+
+
+def test_an_interrupt_during_a_finalizer_stops_the_sweep_loop() -> None:
+    """Ctrl-C handled inside a finalizer is not lost: the recording loop raises KeyboardInterrupt after it."""
+    from poise.experiments.sweep.runner import _Interrupts
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with _Interrupts() as interrupts:
+            interrupts.check()  # nothing yet
+            finalized = _SignalsInFinalizer()
+            del finalized  # with Python's own handler the KeyboardInterrupt would be printed and dropped here
+            with pytest.raises(KeyboardInterrupt):
+                interrupts.check()
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored on the way out
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        with _Interrupts() as interrupts:  # ignored on entry (nohup, a background job): stays ignored
+            assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+            os.kill(os.getpid(), signal.SIGINT)
+            interrupts.check()
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def test_concurrent_resumes_never_run_a_run_twice(tmp_path: Path) -> None:

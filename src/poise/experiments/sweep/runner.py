@@ -16,7 +16,9 @@ failing before the first row, it leaves nothing behind.
 from __future__ import annotations
 
 import itertools
+import signal
 import sys
+import threading
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -37,6 +39,8 @@ from poise.sim.log import save_log
 
 #: Most tasks in flight at once, per worker thread (at least 64): bounds client and scheduler memory.
 _IN_FLIGHT_PER_THREAD = 8
+#: How often the loop looks for finished runs and an interrupt while none has finished (s).
+_POLL_S = 0.02
 
 
 @dataclass
@@ -205,6 +209,52 @@ def _claimed(todo: list[PlannedRun], claims: RunClaims, summary: SweepSummary) -
         yield from (run for run in batch if run.run_id in mine)
 
 
+class _Interrupts:
+    """Ctrl-C and SIGTERM while runs are in flight: noted by a flag that the recording loop acts on.
+
+    Python's own SIGINT handler raises KeyboardInterrupt wherever the main thread
+    is. If that is a finalizer (a Dask future's ``__del__`` runs each time a run
+    is recorded), Python prints the exception and drops it, and the sweep runs
+    to its end. A handler that only sets a flag, looked at by the loop between
+    results, loses none. Main thread only (where signals are handled); a SIGINT
+    that was ignored on entry (``nohup``, a shell's background job) stays ignored.
+    """
+
+    def __init__(self) -> None:
+        self.seen = False
+        self._previous: dict[int, object] = {}
+
+    def __enter__(self) -> _Interrupts:
+        if threading.current_thread() is threading.main_thread():
+            for signum in (signal.SIGINT, signal.SIGTERM):
+                if signal.getsignal(signum) is not signal.SIG_IGN:
+                    self._previous[signum] = signal.signal(signum, self._note)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for signum, handler in self._previous.items():
+            signal.signal(signum, handler)  # type: ignore[arg-type]
+
+    def _note(self, signum: int, frame: object) -> None:
+        self.seen = True
+
+    def check(self) -> None:
+        """Raise KeyboardInterrupt if a signal came."""
+        if self.seen:
+            raise KeyboardInterrupt
+
+
+def _finished(flow, interrupts: _Interrupts) -> Iterator[tuple]:  # type: ignore[no-untyped-def, type-arg]
+    """``(future, result)`` of a Dask ``as_completed`` as they finish, until none is in flight or a signal comes."""
+    while not flow.is_empty():
+        interrupts.check()
+        if flow.has_ready():
+            yield next(flow)
+        else:
+            time.sleep(_POLL_S)  # resumed after a signal's handler returns (PEP 475)
+    interrupts.check()
+
+
 def _execute(client, todo: Iterator[PlannedRun], db: ResultsDB, out_dir: Path, save_logs: bool,  # type: ignore[no-untyped-def]
              threads: int, summary: SweepSummary, bar: _Progress) -> None:
     """Submit the runs (a bounded number in flight) and record each as it finishes."""
@@ -225,28 +275,29 @@ def _execute(client, todo: Iterator[PlannedRun], db: ResultsDB, out_dir: Path, s
         flow.add(future)
 
     phase = time.perf_counter()
-    for _ in range(max(64, _IN_FLIGHT_PER_THREAD * threads)):
-        submit_next()
-    for future, result in flow:
-        run = by_key.pop(future.key)
-        if future.status != "finished" or not isinstance(result, dict):
-            summary.failed += 1
-            summary.lost += 1
-            summary.errors.append(f"{run.label}: {type(result).__name__}: {result}")
-            bar.update(ok=False)
-        else:
-            log = result.pop("log", None)
-            metadata = result.pop("log_metadata", None)
-            if log is not None:
-                save_log(out_dir / "logs" / f"{run.run_id}.npz", log, metadata or {})
-            db.insert(run_row(run, result))
-            summary.task_time_s += float(result["wall_time_s"])
-            ok = result["status"] == "ok"
-            summary.done += ok
-            summary.failed += not ok
-            if not ok:
-                summary.errors.append(f"{run.label}: {result['error']}")
-            bar.update(ok=ok)
-        del future
-        submit_next()
+    with _Interrupts() as interrupts:
+        for _ in range(max(64, _IN_FLIGHT_PER_THREAD * threads)):
+            submit_next()
+        for future, result in _finished(flow, interrupts):
+            run = by_key.pop(future.key)
+            if future.status != "finished" or not isinstance(result, dict):
+                summary.failed += 1
+                summary.lost += 1
+                summary.errors.append(f"{run.label}: {type(result).__name__}: {result}")
+                bar.update(ok=False)
+            else:
+                log = result.pop("log", None)
+                metadata = result.pop("log_metadata", None)
+                if log is not None:
+                    save_log(out_dir / "logs" / f"{run.run_id}.npz", log, metadata or {})
+                db.insert(run_row(run, result))
+                summary.task_time_s += float(result["wall_time_s"])
+                ok = result["status"] == "ok"
+                summary.done += ok
+                summary.failed += not ok
+                if not ok:
+                    summary.errors.append(f"{run.label}: {result['error']}")
+                bar.update(ok=ok)
+            del future
+            submit_next()
     summary.run_phase_s = time.perf_counter() - phase
