@@ -6,6 +6,7 @@ The whole study is a command (``poise sweep no-harm``); these few runs guard its
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from sim_helpers import run
@@ -136,3 +137,28 @@ def test_with_stiff_joints_a_push_the_standing_posture_survives_is_survived(cont
     """Stiff joints: the open loop stands this push, and so does the controller."""
     assert not run("open-loop", duration_s=4.0, push=push, actuation="stiff").result.fell
     assert not run(controller, duration_s=4.0, push=push, actuation="stiff").result.fell
+
+
+def test_a_reference_from_the_com_ends_the_stiff_rocking_the_shipped_loop_keeps_going() -> None:
+    """Stiff joints, 90 N for 0.1 s backward at the neck: with the shipped ZMP loop (EPSAC's reference from the
+    ZMP of the last acceleration, a 13.5 ms lag) the rigid body still rocks heel to toe from 3 s on (measured
+    ±1.8°); with the reference from the CoM (``reference_start="state"``) the CoM settles within 1.5 s and the
+    soles are still. The measured trade-off that keeps it unshipped is in ``ZmpParams.reference_start``."""
+    import poise
+    from dataclasses import replace
+
+    from poise.config import build_scenario
+    from poise.control.zmp import ZMP_CONTROLLER, ZmpController
+
+    push = {"peak_n": 90.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}
+    scenario = build_scenario({"controller": "zmp", "duration_s": 4.0, "push": push, "actuation": "stiff"}, "test")
+    swings = {}
+    for start in ("output", "state"):
+        outcome = poise.run(scenario, ZmpController(replace(ZMP_CONTROLLER, reference_start=start)))
+        assert not outcome.result.fell, start
+        log = outcome.result.log
+        late = log["time_s"] >= 3.0
+        swings[start] = (np.degrees(np.ptp(log["support_tilt_est_rad"][late], axis=0)).max(),
+                         outcome.metrics["com_settling_time_s"])
+    assert swings["output"][0] > 1.0  # still rocking (the shipped loop)
+    assert swings["state"][0] < 0.05 and swings["state"][1] < 1.5

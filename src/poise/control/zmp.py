@@ -37,7 +37,7 @@ from numpy.typing import NDArray
 from poise.control.base import Stabilizer
 from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.plan import ReferencePlan
-from poise.epsac import DisturbanceModel, Epsac, QpStatus, RobustVia
+from poise.epsac import DisturbanceModel, Epsac, QpStatus, ReferenceStart, RobustVia
 from poise.models import cart_table_model
 
 FloatArray = NDArray[np.float64]
@@ -83,6 +83,21 @@ class ZmpParams:
         saturated_time_constant_s: τ of the CoM plan while the ankles are
             saturated (:meth:`~poise.control.base.Stabilizer.ankles_saturated`),
             or None for τ throughout.
+        reference_start: where EPSAC's reference starts (:class:`~poise.epsac.Epsac`):
+            ``"output"``, the ZMP y(t) (the rule of reference/epsac.md), or
+            ``"state"``, the ZMP of the CoM state alone, c(t). With N1 = 0 and
+            y(t) = c + (−z_c/g)·c̈(t−1) (``zmp_feedback = "model"``), ``"output"``
+            holds the ZMP where the last acceleration put it: u(t) keeps 0.69 of
+            u(t−1), a 13.5 ms lag. Measured on COMAN (2026-12-22, not shipped):
+            from the CoM, with stiff joints, the heel-to-toe rocking that lag keeps
+            going ends (90 N for 0.1 s backward at the neck: settled in 0.74 s; from
+            the ZMP ±1.8° at 3 Hz to the end), and on the no-harm grids the CoM
+            settled after the open loop's in none of the stiff and series-elastic
+            pushes (30 of 39 and 4 of 104 from the ZMP). But the lag is also the
+            loop's static stiffness (u = 0.69·u(t−1) + K·e holds a CoM error with
+            3.2 times the gain): from the CoM the ZMP controller and I fall under the
+            paper's soft push (73 N held 1 s at the pelvis) and 200 N for 0.1 s
+            backward at the pelvis, which the standing posture stands.
     """
 
     n1: int = 0
@@ -99,6 +114,7 @@ class ZmpParams:
     reference_time_constant_s: float = 0.25
     max_com_lead_m: float = 0.02
     saturated_time_constant_s: float | None = None
+    reference_start: ReferenceStart = "output"
 
 
 class ZmpAxis:
@@ -111,7 +127,8 @@ class ZmpAxis:
         self.mpc = Epsac(cart_table_model(com_height_m, ts), n1=params.n1, n2=params.n2, nu=params.nu,
                          alpha=params.alpha, robust=params.robust, robust_via=params.robust_via,
                          weight=params.weight, u_min=-limit, u_max=limit,
-                         disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts))
+                         disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts),
+                         reference_start=params.reference_start)
         self._zmp_bounds: tuple[float, float] | None = None  # the ZMP bounds the EPSAC loop holds
 
     def reset(self, acceleration: float = 0.0) -> None:
