@@ -96,8 +96,9 @@ class ZmpParams:
             pushes (30 of 39 and 4 of 104 from the ZMP). But the lag is also the
             loop's static stiffness (u = 0.69·u(t−1) + K·e holds a CoM error with
             3.2 times the gain): from the CoM the ZMP controller and I fall under the
-            paper's soft push (73 N held 1 s at the pelvis) and 200 N for 0.1 s
-            backward at the pelvis, which the standing posture stands.
+            paper's soft push (73 N held 1 s at the pelvis, which they hold from the
+            ZMP) and under 200 N for 0.1 s backward at the pelvis, which the standing
+            posture stands.
     """
 
     n1: int = 0
