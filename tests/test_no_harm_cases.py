@@ -6,11 +6,16 @@ The whole study is a command (``poise sweep no-harm``); these few runs guard its
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from sim_helpers import run
 
+import poise
+from poise.config import build_scenario
+from poise.control.zmp import ZMP_CONTROLLER, ZmpController
 from poise.experiments.no_harm import SETTLING_TOLERANCE_S
 from poise.robot.robot_data import RobotDataMissing, example_robot_data_dir
 
@@ -144,12 +149,6 @@ def test_a_reference_from_the_com_ends_the_stiff_rocking_the_shipped_loop_keeps_
     ZMP of the last acceleration, a 13.5 ms lag) the rigid body still rocks heel to toe from 3 s on (measured
     ±1.8°); with the reference from the CoM (``reference_start="state"``) the CoM settles within 1.5 s and the
     soles are still. The measured trade-off that keeps it unshipped is in ``ZmpParams.reference_start``."""
-    import poise
-    from dataclasses import replace
-
-    from poise.config import build_scenario
-    from poise.control.zmp import ZMP_CONTROLLER, ZmpController
-
     push = {"peak_n": 90.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}
     scenario = build_scenario({"controller": "zmp", "duration_s": 4.0, "push": push, "actuation": "stiff"}, "test")
     swings = {}

@@ -58,7 +58,7 @@ from poise.errors import quote
 
 from poise.epsac.disturbance import DisturbanceModel
 from poise.epsac.gain import matched_weight
-from poise.epsac.linear_maps import EpsacStep, LinearMaps, linear_maps
+from poise.epsac.linear_maps import EpsacStep, LinearMaps, ReferenceStart, linear_maps
 from poise.epsac.model import LinearModel
 from poise.epsac.predictor import Predictor, prediction_steps
 from poise.epsac.qp import HorizonQP, QpStatus
@@ -84,8 +84,6 @@ MAX_GROWTH = 1e12
 
 #: How a robust strength acts (:class:`Epsac`'s ``robust_via``): the SVD extension, or the matched move penalty.
 RobustVia = Literal["svd", "penalty"]
-#: Where the reference starts (:class:`Epsac`'s ``reference_start``): the measured output, or the state's output.
-ReferenceStart = Literal["output", "state"]
 
 
 def _bound_vector(name: str, value: ArrayLike | None, size: int, default: float) -> FloatArray | float:

@@ -29,6 +29,10 @@ from poise.epsac.qp import QpStatus
 
 FloatArray = NDArray[np.float64]
 
+#: Where the reference starts (:class:`~poise.epsac.Epsac`'s ``reference_start``): the measured output, or the
+#: state's output.
+ReferenceStart = Literal["output", "state"]
+
 
 @dataclass(frozen=True, eq=False)
 class LinearMaps:
@@ -62,7 +66,7 @@ class LinearMaps:
 
 
 def linear_maps(plant: LinearModel, disturbance: DisturbanceModel, predictor: Predictor, alpha: float, n2: int,
-                gain: FloatArray, g_used: FloatArray, reference_start: Literal["output", "state"] = "output") -> LinearMaps:
+                gain: FloatArray, g_used: FloatArray, reference_start: ReferenceStart = "output") -> LinearMaps:
     """Fold the mismatch, the history update, Ȳ, R and U* into matrices on z.
 
     Args:
