@@ -71,3 +71,44 @@ def test_nan_reading_is_flagged_and_holds_the_last_state() -> None:
     jumped.joint_positions_rad[3] += 0.5
     assert "jumped" in estimator.update(jumped).fault
     assert estimator.update(reader.read(data)).fault is None  # recovers with good readings
+
+
+def _polygon_box_from_com(polygon: np.ndarray, com: np.ndarray) -> np.ndarray:
+    """[x_min, x_max, y_min, y_max] of a support polygon, seen from the CoM (m)."""
+    rel = polygon[:, :2] - com[:2]
+    return np.array([rel[:, 0].min(), rel[:, 0].max(), rel[:, 1].min(), rel[:, 1].max()])
+
+
+def test_feet_that_moved_are_where_the_estimate_puts_them() -> None:
+    """A push that slides and turns the stance foot (450 N for 0.1 s forward-left at the pelvis: 8 cm, 12°) while
+    the other is in the air: for 0.1 s after the other lands, the support polygon seen from the estimated CoM is
+    the true one seen from the true CoM, within 3 mm (with the feet anchored where they stood at reset it was 41 mm
+    off). Later the feet turn together on the floor (25° while both bear load), which no anchor sees."""
+    from poise.config import build_scenario
+    from poise.pipeline import BalancePipeline
+    from poise.geometry import convex_hull
+    from poise.sim.simulator import Simulator
+
+    scenario = build_scenario({"robot": "coman", "controller": "open-loop", "duration_s": 2.5,
+                               "push": {"peak_n": 450.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis",
+                                        "direction_deg": 45.0}}, "test")
+    sim = Simulator(scenario)
+    pipeline = BalancePipeline(sim.robot, "open-loop")
+    feet = sim.sim_robot.feet
+    readings = sim.reset()
+    worst, lifted, landed_s = 0.0, False, None
+    while not sim.done:
+        targets = pipeline.step(readings)
+        state, data = targets.report.state, sim.data  # the estimate of this instant, and its truth
+        lifted |= not bool((state.foot_loads_n > 10.0).all())
+        if landed_s is None and lifted and (state.foot_loads_n > 30.0).all():
+            landed_s = state.time_s
+        if landed_s is not None and state.time_s <= landed_s + 0.1 and (state.foot_loads_n > 30.0).all():
+            corners = np.concatenate([data.site_xpos[f.sole_site][:2] + f.sole_corners[:, :2]
+                                      @ data.site_xmat[f.sole_site].reshape(3, 3)[:2, :2].T for f in feet])
+            error = _polygon_box_from_com(state.support_polygon_m, state.com_m) - _polygon_box_from_com(
+                convex_hull(corners), data.subtree_com[sim.sim_robot.pelvis])
+            worst = max(worst, float(np.abs(error).max()))
+        readings = sim.step(targets)
+    assert landed_s is not None, "the push must lift a foot that lands again, or the test tests nothing"
+    assert worst < 3e-3

@@ -5,8 +5,11 @@ robot (the controller's model, which in robustness studies may differ from
 the simulated one) and runs its kinematics on the measured joint angles.
 
 - Floating base: orientation from the IMU; position from leg kinematics with
-  the loaded feet flat where they were at :meth:`Estimator.reset` (a foot that
-  bears more than ``contact_load_n`` anchors the base, weighted by its load).
+  the loaded feet flat at their anchors (a foot that bears more than
+  ``contact_load_n`` anchors the base, weighted by its load). The anchors are
+  where the feet stood at :meth:`Estimator.reset`; a foot that lands while the
+  other stands is anchored where the kinematics from the standing one put it
+  (leg odometry), and the frame moves to stay midway between the anchors.
 - Base linear velocity from the same no-slip condition, J_foot·v = 0; angular
   velocity from the gyro; joint velocities from the encoders.
 - Whole-body CoM from the kinematics; its velocity J_com·v, then a first-order
@@ -19,8 +22,21 @@ the simulated one) and runs its kinematics on the measured joint angles.
   body's z axis (pitch positive leaning forward; roll positive about +x, the
   top moving to the robot's right), and their exact rates from the torso's angular velocity.
 
-The world frame is the feet's at reset: origin midway between the sole sites,
-on the sole plane, x forward.
+The world frame is the feet's: origin midway between the anchored sole sites,
+on the sole plane, x forward as at reset. Why the frame follows the feet
+(measured on COMAN, 2026-12-22): with anchors fixed at reset, feet that have
+moved apart no longer agree with their anchors (450 N for 0.1 s forward-left
+at the pelvis slides and turns the stance foot while the other is in the
+air), and the base, a load-weighted mean over them, moves with the load
+shifting between the feet: integrated-ni's CoM estimate jumped 46 mm in one
+period at the landing and 72 mm more within 0.4 s; in the open loop's run
+the support polygon seen from the CoM was 41 mm off. Re-anchored in a fixed
+frame the CoM was right, but the stabilizers, which hold the CoM where it
+stood at reset, then held it off the middle of feet that had moved (200 N
+for 0.1 s sideways at the pelvis: integrated-ni's CoM settled in 1.03 s
+instead of 0.71 s, the feet's loads left at 163 and 139 N). Midway between
+the anchors the CoM estimate steps once, by half the landed foot's
+displacement, and the rest CoM is again over the middle of the feet.
 """
 
 from __future__ import annotations
@@ -92,6 +108,7 @@ class Estimator:
         self._anchors = np.zeros((2, 3))
         self._anchor_rotations: list[FloatArray] = []
         self._polygons = {}
+        self._contact = np.ones(len(robot.feet), dtype=bool)  # which feet bore a load at the last update
         self._last: RobotState | None = None
 
     def _kinematics(self, readings: SensorReadings) -> None:
@@ -117,8 +134,40 @@ class Estimator:
         self._anchors = soles - offset
         self._anchor_rotations = [self._data.site_xmat[f.sole_site].reshape(3, 3).copy() for f in self.robot.feet]
         self._polygons: dict[tuple[bool, ...], FloatArray] = {}
+        self._contact = np.ones(len(self.robot.feet), dtype=bool)
         self._last = None
         return self.update(readings)
+
+    def _anchor_landed_feet(self, contact: NDArray[np.bool_], loads: FloatArray, soles: FloatArray) -> None:
+        """Anchor each foot that lands while another stands where the standing feet's kinematics put it.
+
+        With b = Σ_s w_s (a_s − s_s) the base from the standing feet s (anchors a,
+        sole sites s relative to the base, weights w ∝ load), a landed foot l gets
+        a_l = b + s_l in x and y (its height stays on the sole plane); then every
+        anchor moves by the same vector to keep the origin midway between them.
+        Feet that land together after a flight keep their anchors: nothing stood
+        to measure them from. At a landing every loaded foot's anchor also turns
+        about the vertical by the yaw its sole turned since then (the IMU sees
+        it: a foot that slid also turned, 12° under 450 N forward-left at the
+        pelvis, and the polygon of unturned anchors put a corner 25 mm off).
+
+        Args:
+            contact: which feet bear more than ``contact_load_n`` now.
+            loads: the feet's vertical loads (N).
+            soles: the sole sites relative to the base, (2, 3).
+        """
+        landed, standing = contact & ~self._contact, contact & self._contact
+        self._contact = contact
+        if not (landed.any() and standing.any()):
+            return
+        weights = np.where(standing, loads, 0.0)
+        base = (weights / weights.sum()) @ (self._anchors - soles)
+        self._anchors[landed, :2] = base[:2] + soles[landed, :2]
+        self._anchors[:, :2] -= self._anchors[:, :2].mean(axis=0)
+        for k in np.flatnonzero(contact).tolist():
+            self._anchor_rotations[k] = _yawed(self._anchor_rotations[k],
+                                               self._site_xmat[self._sole_sites[k]].reshape(3, 3))
+        self._polygons.clear()
 
     def update(self, readings: SensorReadings) -> RobotState:
         """The estimate for this sample (the last good one, flagged, if the readings are implausible)."""
@@ -134,11 +183,12 @@ class Estimator:
         self._kinematics(readings)
         loads = self._loads(readings)
         contact = loads > self.params.contact_load_n
+        soles0 = self._site_xpos[self._sole_index]
+        self._anchor_landed_feet(contact, loads, soles0)
         weights = np.where(contact, loads, 0.0)
         if weights.sum() <= 0.0:  # nothing loaded (airborne): trust both anchors equally
             weights = np.ones(2)
         weights = weights / weights.sum()
-        soles0 = self._site_xpos[self._sole_index]
         base = weights @ (self._anchors - soles0)
 
         # Velocities: v = [base linear (unknown), base angular (gyro), joints (encoders)].
@@ -227,3 +277,14 @@ class Estimator:
             weighted_y += load[k] * cop_y
             total += load[k]
         return np.array([weighted_x / total, weighted_y / total]) if total > 0.0 else np.full(2, np.nan)
+
+
+def _yawed(anchor: FloatArray, now: FloatArray) -> FloatArray:
+    """``anchor`` turned about the world vertical by the yaw between it and ``now`` (rotation matrices, 3 × 3).
+
+    Yaw ψ = atan2(R₁₀, R₀₀) of each; the result is R_z(ψ_now − ψ_anchor)·anchor, so the anchor's tilt
+    (its flatness on the ground) is kept.
+    """
+    turn = math.atan2(now[1, 0], now[0, 0]) - math.atan2(anchor[1, 0], anchor[0, 0])
+    c, s = math.cos(turn), math.sin(turn)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ anchor

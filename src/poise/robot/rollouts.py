@@ -14,10 +14,10 @@ The start state: what the estimator made of the readings, nothing else.
 - qvel: the pelvis's linear velocity from the feet's no-slip condition, its
   angular velocity (the gyro), the encoder rates.
 - The floor is the model's plane z = 0, and the estimate's world frame is
-  the model's: the estimator anchors the soles where they stood at its reset,
-  on the plane z = 0 of its frame, so the *assumption* is that the feet stood
-  flat on the floor then and the loaded ones have not slipped since (the
-  estimator's own). One correction: the estimator holds a loaded sole's site
+  the model's: the estimator anchors the soles where they stood at its reset
+  (or, for a foot that landed since, where it landed), on the plane z = 0 of
+  its frame, so the *assumption* is that the feet stood flat on the floor then
+  and the loaded ones have not slipped since (the estimator's own). One correction: the estimator holds a loaded sole's site
   at its anchor even when the foot rocks on its toe or heel (its tilt is in
   the estimate, the lift is not), which would sink that edge into the floor
   (1 cm at 5° on COMAN's 13 cm toe); the robot is raised until its lowest
