@@ -112,3 +112,16 @@ def test_feet_that_moved_are_where_the_estimate_puts_them() -> None:
         readings = sim.step(targets)
     assert landed_s is not None, "the push must lift a foot that lands again, or the test tests nothing"
     assert worst < 3e-3
+
+
+def test_the_rest_com_stays_over_the_middle_of_feet_that_moved() -> None:
+    """200 N for 0.1 s sideways at the pelvis lifts a foot, which lands displaced: integrated-ni then stands with
+    the feet loaded evenly (within 5 N), because the frame, and with it the CoM it returns to, moves midway between
+    the feet. Re-anchored in a frame fixed at reset, it held the CoM where it stood then, off the middle of the
+    feet: 163 and 139 N."""
+    outcome = run("integrated-ni", duration_s=3.0, push={"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0,
+                                                         "body": "pelvis", "direction_deg": 90.0})
+    loads = outcome.result.log["foot_loads_n"]
+    assert not outcome.result.fell
+    assert loads.min() < 10.0, "a foot must lift, or the test tests nothing"
+    assert abs(loads[-1, 0] - loads[-1, 1]) < 5.0
