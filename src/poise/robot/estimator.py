@@ -108,7 +108,7 @@ class Estimator:
         self._anchors = np.zeros((2, 3))
         self._anchor_rotations: list[FloatArray] = []
         self._polygons = {}
-        self._contact = np.ones(len(robot.feet), dtype=bool)  # which feet bore a load at the last update
+        self._contact = [True] * len(robot.feet)  # which feet bore a load at the last update
         self._last: RobotState | None = None
 
     def _kinematics(self, readings: SensorReadings) -> None:
@@ -134,7 +134,7 @@ class Estimator:
         self._anchors = soles - offset
         self._anchor_rotations = [self._data.site_xmat[f.sole_site].reshape(3, 3).copy() for f in self.robot.feet]
         self._polygons: dict[tuple[bool, ...], FloatArray] = {}
-        self._contact = np.ones(len(self.robot.feet), dtype=bool)
+        self._contact = [True] * len(self.robot.feet)
         self._last = None
         return self.update(readings)
 
@@ -156,13 +156,16 @@ class Estimator:
             loads: the feet's vertical loads (N).
             soles: the sole sites relative to the base, (2, 3).
         """
-        landed, standing = contact & ~self._contact, contact & self._contact
-        self._contact = contact
-        if not (landed.any() and standing.any()):
+        before, now = self._contact, contact.tolist()  # plain bools: this runs every sample, a landing rarely
+        self._contact = now
+        landed = [n and not b for b, n in zip(before, now)]
+        standing = [n and b for b, n in zip(before, now)]
+        if not (any(landed) and any(standing)):
             return
         weights = np.where(standing, loads, 0.0)
         base = (weights / weights.sum()) @ (self._anchors - soles)
-        self._anchors[landed, :2] = base[:2] + soles[landed, :2]
+        mask = np.array(landed)
+        self._anchors[mask, :2] = base[:2] + soles[mask, :2]
         self._anchors[:, :2] -= self._anchors[:, :2].mean(axis=0)
         for k in np.flatnonzero(contact).tolist():
             self._anchor_rotations[k] = _yawed(self._anchor_rotations[k],
