@@ -41,25 +41,27 @@ def test_reference_trajectory() -> None:
 
 
 def test_a_reference_from_the_state_starts_without_the_last_inputs_feedthrough(cart_table: LinearModel) -> None:
-    """``reference_start="state"``: r(t|t) = C x(t); with N1 = 0, λ = 0 and the cart-table's feedthrough the
-    input then does not depend on the last one (with the measured output y = C x + D u(t−1) it keeps 0.69 of it)."""
+    """``reference_from_state = 1``: r(t|t) = C x(t); with N1 = 0, λ = 0 and the cart-table's feedthrough the
+    input then does not depend on the last one (with the measured output y = C x + D u(t−1) it keeps 0.69 of it,
+    and half of that from halfway between)."""
     d = float(cart_table.d)
 
     def first_input(mpc: Epsac, u_last: float) -> float:
         mpc.reset(u=u_last)
         return mpc.step(0.01 + d * u_last, 0.0, state=(0.01, 0.0))
 
-    for start, kept in (("output", 0.69), ("state", 0.0)):
-        mpc = Epsac(cart_table, n1=0, n2=100, nu=10, alpha=0.9, reference_start=start)
-        share = (first_input(mpc, 1.0) - first_input(mpc, 0.0)) / 1.0
+    for start, kept in ((0.0, 0.69), (0.5, 0.345), (1.0, 0.0)):
+        mpc = Epsac(cart_table, n1=0, n2=100, nu=10, alpha=0.9, reference_from_state=start)
+        after_one = first_input(mpc, 1.0)
+        # r(t|t) = (1 − s)·y(t) + s·C x(t), with y(t) = 0.01 + D·1 and C x(t) = 0.01
+        np.testing.assert_allclose(mpc.last.reference[0], 0.01 + (1.0 - start) * d)
+        share = (after_one - first_input(mpc, 0.0)) / 1.0
         assert share == pytest.approx(kept, abs=0.01), start
-        if start == "state":
-            np.testing.assert_allclose(mpc.last.reference[0], 0.01)  # C x(t), not y(t) = 0.01 + D·1
     # without feedthrough the two starts are the same reference, realigned or not
     plant = LinearModel.from_state_space([[0.0]], [1.0], [1.0], 0.0, 0.01)
     references = []
-    for start in ("output", "state"):
-        mpc = Epsac(plant, n1=1, n2=5, nu=1, alpha=0.5, reference_start=start)
+    for start in (0.0, 1.0):
+        mpc = Epsac(plant, n1=1, n2=5, nu=1, alpha=0.5, reference_from_state=start)
         mpc.step(1.0, 3.0, state=[1.0])
         references.append(mpc.last.reference)
     np.testing.assert_allclose(*references)
@@ -183,7 +185,7 @@ def test_nan_measurement_raises_and_leaves_state_unchanged(double_integrator: Li
         ({"alpha": 1.0}, "alpha must be"),
         ({"weight": -1.0}, "weight must be"),
         ({"y_min": [0.0, 1.0]}, "y_min must be a scalar or have"),
-        ({"reference_start": "measured"}, "reference_start must be 'output' or 'state'"),
+        ({"reference_from_state": 1.5}, "reference_from_state must be in"),
     ],
 )
 def test_invalid_parameters(double_integrator: LinearModel, kwargs: dict, message: str) -> None:

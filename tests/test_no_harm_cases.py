@@ -107,12 +107,14 @@ def test_the_attitude_controller_settles_forward_no_slower_than_standing_still(p
 
 
 @pytest.mark.parametrize("push", [{"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0},
-                                  {"peak_n": 75.0, "duration_s": 0.1, "at_s": 1.0, "body": "torso", "direction_deg": 90.0}],
-                         ids=["neck-60N-left", "torso-75N-left"])
+                                  {"peak_n": 75.0, "duration_s": 0.1, "at_s": 1.0, "body": "torso", "direction_deg": 90.0},
+                                  {"peak_n": 120.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}],
+                         ids=["neck-60N-left", "torso-75N-left", "neck-120N-left"])
 def test_the_zmp_controller_settles_sideways_no_slower_than_standing_still(push: dict) -> None:
     """Sideways pushes the standing posture survives: the ZMP controller's CoM settles no later than the open
-    loop's (measured 0.36 against 0.47 s and 0.37 against 0.49 s); with its CoM plan's τ of 0.25 s the feet
-    rocked edge to edge at 4 Hz and it settled in 1.44 and 1.18 s."""
+    loop's (measured 0.36 against 0.47 s, 0.37 against 0.49 s, 0.85 against 0.92 s); with its CoM plan's τ of
+    0.25 s the feet rocked edge to edge at 4 Hz and it settled in 1.44 and 1.18 s, and with its lateral
+    reference from the ZMP alone (``reference_from_state`` 0) the 120 N push settled in 1.00 s."""
     ours, theirs = (run(c, duration_s=4.0, push=push) for c in ("zmp", "open-loop"))
     assert not ours.result.fell and not theirs.result.fell
     assert ours.metrics["com_settling_time_s"] <= theirs.metrics["com_settling_time_s"] + SETTLING_TOLERANCE_S
@@ -147,13 +149,15 @@ def test_with_stiff_joints_a_push_the_standing_posture_survives_is_survived(cont
 def test_a_reference_from_the_com_ends_the_stiff_rocking_the_shipped_loop_keeps_going() -> None:
     """Stiff joints, 90 N for 0.1 s backward at the neck: with the shipped ZMP loop (EPSAC's reference from the
     ZMP of the last acceleration, a 13.5 ms lag) the rigid body still rocks heel to toe from 3 s on (measured
-    ±1.8°); with the reference from the CoM (``reference_start="state"``) the CoM settles within 1.5 s and the
-    soles are still. The measured trade-off that keeps it unshipped is in ``ZmpParams.reference_start``."""
+    ±1.8°); with the sagittal reference from the CoM (``reference_from_state`` 1) the CoM settles within 1.5 s and the
+    soles are still. The measured trade-off that keeps it unshipped is in ``ZmpParams.reference_from_state``."""
     push = {"peak_n": 90.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}
     scenario = build_scenario({"controller": "zmp", "duration_s": 4.0, "push": push, "actuation": "stiff"}, "test")
     swings = {}
     for start in ("output", "state"):
-        outcome = poise.run(scenario, ZmpController(replace(ZMP_CONTROLLER, reference_start=start)))
+        share = {"output": 0.0, "state": 1.0}[start]
+        params = replace(ZMP_CONTROLLER, reference_from_state=(share, ZMP_CONTROLLER.reference_from_state[1]))
+        outcome = poise.run(scenario, ZmpController(params))
         assert not outcome.result.fell, start
         log = outcome.result.log
         late = log["time_s"] >= 3.0

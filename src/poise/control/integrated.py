@@ -33,7 +33,8 @@ posture stood (capacity 0.89 of its; 1.02 with the bound). Their roll loop
 measures the torso from the soles (:data:`INTEGRATED_ROLL`).
 
 The ZMP loops of I and NI are the ZMP controller's (:data:`ZMP_CONTROLLER`:
-the CoM plan relaxes in 0.1 s, 0.5 s while the ankles are saturated). They had
+the CoM plan relaxes in 0.1 s, 0.5 s while the ankles are saturated) with both
+axes' references from the ZMP (:data:`INTEGRATED_ZMP`). They had
 0.25 s first, then 0.15 s: on stiff joints, with 0.25 s, the rigid body's
 rocking heel to toe under 30 N backward and 60 N forward neck pushes grew until
 they fell, and with 0.1 s the series-elastic COMAN fell under 450 N
@@ -62,6 +63,14 @@ from poise.rotations import rotation_from_pitch_roll
 
 FloatArray = NDArray[np.float64]
 
+#: The ZMP loops of I and NI: the ZMP controller's, with both axes' references from the ZMP
+#: (``reference_from_state = (0, 0)``). Measured on COMAN (2026-12-22): with the ZMP controller's lateral
+#: share of 0.5, I fell under 450 N for 0.1 s forward-left at the pelvis, which the standing posture
+#: stands (it stands on one foot for about a second, and the lateral loop's lower static stiffness lets
+#: the CoM drift off it; with 0.25 I fell forward-left and forward-right), and its CoM still settled
+#: after the open loop's in 4 of 102 pushes (10 with 0); NI, which shares the loop, in 4 of 103 (7).
+INTEGRATED_ZMP = replace(ZMP_CONTROLLER, reference_from_state=(0.0, 0.0))
+
 #: The attitude loops' settings inside I and NI (see the module docstring).
 INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 
@@ -84,13 +93,13 @@ class IntegratedNoCompensation(Stabilizer):
     def __init__(self, zmp: ZmpParams | None = None, attitude: AttitudeParams | None = None,
                  roll: AttitudeParams | None = None) -> None:
         super().__init__()
-        self.zmp = ZmpController(zmp or ZMP_CONTROLLER)
+        self.zmp = ZmpController(zmp or INTEGRATED_ZMP)
         self.attitude = AttitudeController(attitude or INTEGRATED_ATTITUDE, roll or INTEGRATED_ROLL)
 
     @classmethod
     def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "IntegratedNoCompensation":
         """Default parameters but the SVD extension's strength (and how it acts) in all four loops."""
-        return cls(zmp=replace(ZMP_CONTROLLER, robust=strength, robust_via=via),
+        return cls(zmp=replace(INTEGRATED_ZMP, robust=strength, robust_via=via),
                    attitude=replace(INTEGRATED_ATTITUDE, robust=strength, robust_via=via),
                    roll=replace(INTEGRATED_ROLL, robust=strength, robust_via=via))
 

@@ -37,7 +37,7 @@ from numpy.typing import NDArray
 from poise.control.base import Stabilizer
 from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.plan import ReferencePlan
-from poise.epsac import DisturbanceModel, Epsac, QpStatus, ReferenceStart, RobustVia
+from poise.epsac import DisturbanceModel, Epsac, QpStatus, RobustVia
 from poise.models import cart_table_model
 
 FloatArray = NDArray[np.float64]
@@ -83,22 +83,28 @@ class ZmpParams:
         saturated_time_constant_s: τ of the CoM plan while the ankles are
             saturated (:meth:`~poise.control.base.Stabilizer.ankles_saturated`),
             or None for τ throughout.
-        reference_start: where EPSAC's reference starts (:class:`~poise.epsac.Epsac`):
-            ``"output"``, the ZMP y(t) (the rule of reference/epsac.md), or
-            ``"state"``, the ZMP of the CoM state alone, c(t). With N1 = 0 and
-            y(t) = c + (−z_c/g)·c̈(t−1) (``zmp_feedback = "model"``), ``"output"``
-            holds the ZMP where the last acceleration put it: u(t) keeps 0.69 of
-            u(t−1), a 13.5 ms lag. Measured on COMAN (2026-12-22, not shipped):
-            from the CoM, with stiff joints, the heel-to-toe rocking that lag keeps
-            going ends (90 N for 0.1 s backward at the neck: settled in 0.74 s; from
-            the ZMP ±1.8° at 3 Hz to the end), and on the no-harm grids the CoM
-            settled after the open loop's in none of the stiff and series-elastic
-            pushes (30 of 39 and 4 of 104 from the ZMP). But the lag is also the
-            loop's static stiffness (u = 0.69·u(t−1) + K·e holds a CoM error with
-            3.2 times the gain): from the CoM the ZMP controller and I fall under the
-            paper's soft push (73 N held 1 s at the pelvis, which they hold from the
-            ZMP) and under 200 N for 0.1 s backward at the pelvis, which the standing
-            posture stands.
+        reference_from_state: per axis (x, y), where EPSAC's reference starts
+            (:class:`~poise.epsac.Epsac`): the share s of r(t|t) = (1 − s)·y(t) +
+            s·c(t) taken from the CoM state rather than from the ZMP y(t) (s = 0,
+            the rule of reference/epsac.md). With N1 = 0 and y(t) = c + (−z_c/g)·c̈(t−1)
+            (``zmp_feedback = "model"``), s = 0 holds the ZMP where the last
+            acceleration put it: u(t) keeps 0.69·(1 − s) of u(t−1), a 13.5 ms lag at
+            s = 0, and the lag is also the loop's static stiffness (u = 0.69·u(t−1) +
+            K·e holds a CoM error with 3.2 times the gain). Measured on COMAN
+            (2026-12-22, the no-harm grids): sagittally, from the CoM (s = 1) the
+            stiff joints' heel-to-toe rocking that lag keeps going ends (90 N for
+            0.1 s backward at the neck: settled in 0.74 s; from the ZMP ±1.8° at 3 Hz
+            to the end), but the ZMP controller and I fall under the paper's soft push
+            (73 N held 1 s at the pelvis) and under 200 N for 0.1 s backward at the
+            pelvis, which the standing posture stands; with s = 0.5 the rocking ends
+            for I and NI (±0.25° for this controller, ±1.9° with s = 0) but the ZMP
+            controller still falls under the soft push, NI under 40 N held 2 s forward
+            at the neck. Laterally s = 0 made the CoM settle more than 0.05 s after the open
+            loop's in 6 of 104 series-elastic pushes, all of them sideways (120 N at the
+            neck: 1.00 s against 0.92), s = 0.5 and s = 1 in none; s = 1 lowered the
+            largest sideways force held 2 s (neck 35 → 30 N, pelvis 60–70 → 50 N,
+            the standing posture's), s = 0.5 by one grid step on one side at the pelvis
+            (70 → 60 N). Hence (0, 0.5) here (:data:`ZMP_CONTROLLER`).
     """
 
     n1: int = 0
@@ -115,13 +121,13 @@ class ZmpParams:
     reference_time_constant_s: float = 0.25
     max_com_lead_m: float = 0.02
     saturated_time_constant_s: float | None = None
-    reference_start: ReferenceStart = "output"
+    reference_from_state: tuple[float, float] = (0.0, 0.0)
 
 
 class ZmpAxis:
-    """EPSAC for the CoM along one horizontal axis."""
+    """EPSAC for the CoM along one horizontal axis (``axis`` 0: x, sagittal; 1: y, lateral)."""
 
-    def __init__(self, params: ZmpParams, com_height_m: float, ts: float) -> None:
+    def __init__(self, params: ZmpParams, com_height_m: float, ts: float, axis: int = 0) -> None:
         self.params = params
         self.ts = ts
         limit = params.max_acceleration_m_s2
@@ -129,7 +135,7 @@ class ZmpAxis:
                          alpha=params.alpha, robust=params.robust, robust_via=params.robust_via,
                          weight=params.weight, u_min=-limit, u_max=limit,
                          disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts),
-                         reference_start=params.reference_start)
+                         reference_from_state=params.reference_from_state[axis])
         self._zmp_bounds: tuple[float, float] | None = None  # the ZMP bounds the EPSAC loop holds
 
     def reset(self, acceleration: float = 0.0) -> None:
@@ -170,7 +176,8 @@ class ZmpAxis:
 #: gyro spike (1 or 2 rad/s for 50 ms) 0.6 s after the paper's push, near the limit of what the
 #: feet hold, now topples it (with 0.25 s it stood both and fell at 3 rad/s; dcm, whose plan
 #: is the same, falls at all three, as do I and LQR at 2 rad/s).
-ZMP_CONTROLLER = ZmpParams(reference_time_constant_s=0.1, saturated_time_constant_s=0.5)
+ZMP_CONTROLLER = ZmpParams(reference_time_constant_s=0.1, saturated_time_constant_s=0.5,
+                           reference_from_state=(0.0, 0.5))
 
 
 class ZmpController(Stabilizer):
@@ -188,7 +195,7 @@ class ZmpController(Stabilizer):
         return cls(replace(ZMP_CONTROLLER, robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
-        self.axes = [ZmpAxis(self.params, info.com_height_m, info.ts) for _ in range(2)]
+        self.axes = [ZmpAxis(self.params, info.com_height_m, info.ts, k) for k in range(2)]
         for axis in self.axes:
             axis.reset()
         self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m,

@@ -7,7 +7,7 @@ Each sample t the controller
    it is compared with uses the input still in force);
 2. predicts Y = Ȳ + G·U over k = N1 … N2 (:mod:`poise.epsac.predictor`);
 3. builds the reference r(t+k|t) = α·r(t+k−1|t) + (1−α)·w(t+k), r(t|t) = y(t)
-   (or C x(t), ``reference_start="state"``);
+   (or, in part, C x(t): ``reference_from_state``);
 4. minimises J = Σ (r − y)² + λ Σ δu² over the Nu moves, in closed form
    U* = (GᵀG + λI)⁻¹ Gᵀ (R − Ȳ) when no bound is active, else as a QP
    (:mod:`poise.epsac.qp`);
@@ -58,7 +58,7 @@ from poise.errors import quote
 
 from poise.epsac.disturbance import DisturbanceModel
 from poise.epsac.gain import matched_weight
-from poise.epsac.linear_maps import EpsacStep, LinearMaps, ReferenceStart, linear_maps
+from poise.epsac.linear_maps import EpsacStep, LinearMaps, linear_maps
 from poise.epsac.model import LinearModel
 from poise.epsac.predictor import Predictor, prediction_steps
 from poise.epsac.qp import HorizonQP, QpStatus
@@ -157,7 +157,7 @@ _DESIGNS: dict[tuple[object, ...], _Design] = {}
 
 def _design(plant: LinearModel, disturbance: DisturbanceModel, n1: int, n2: int, nu: int, alpha: float,
             weight: float, strength: float, robust_via: RobustVia, match_error: ArrayLike | None,
-            reference_start: ReferenceStart = "output") -> _Design:
+            reference_from_state: float = 0.0) -> _Design:
     """The design of these (validated) settings: built once per process, then the same object.
 
     The key holds every input's value (the arrays' bytes), so an equal
@@ -173,7 +173,8 @@ def _design(plant: LinearModel, disturbance: DisturbanceModel, n1: int, n2: int,
         require_finite("match_error", error)
     key = (plant.a.tobytes(), plant.a.shape, plant.b.tobytes(), plant.c.tobytes(), disturbance.c.tobytes(),
            disturbance.d.tobytes(), *(x.hex() for x in (plant.d, plant.ts, alpha, weight, strength)),  # −0.0 ≠ 0.0
-           n1, n2, nu, robust_via, None if error is None else error.tobytes(), reference_start)
+           n1, n2, nu, robust_via, None if error is None else error.tobytes(),
+           reference_from_state.hex())
     design = _DESIGNS.get(key)
     if design is not None:
         return design
@@ -194,7 +195,7 @@ def _design(plant: LinearModel, disturbance: DisturbanceModel, n1: int, n2: int,
     hessian = g_used.T @ g_used + weight * np.eye(nu)
     gain = np.linalg.solve(hessian, g_used.T)  # (GᵀG + λI)⁻¹ Gᵀ
     design = _Design(weight, predictor, robust_g, hessian,
-                     linear_maps(plant, disturbance, predictor, alpha, n2, gain, g_used, reference_start))
+                     linear_maps(plant, disturbance, predictor, alpha, n2, gain, g_used, reference_from_state))
     for array in (*vars(predictor).values(), *vars(robust_g).values(), hessian, *vars(design.maps).values()):
         if isinstance(array, np.ndarray):
             array.flags.writeable = False  # shared by every controller of this design
@@ -213,19 +214,20 @@ class Epsac:
         nu: control horizon, 1 ≤ Nu ≤ N2 − N1 + 1.
         disturbance: the C/D model of the mismatch (default: integrator).
         alpha: reference smoothing α ∈ [0, 1): 0 jumps to the set point, larger is slower.
-        reference_start: where the reference starts, r(t|t): ``"output"``, the
-            measured y(t) (reference/epsac.md); ``"state"``, the output of the
-            (realigned) state alone, C x(t), without the feedthrough of the input
-            still in force. Realigned to a state whose output is the measurement,
+        reference_from_state: where the reference starts, the share s ∈ [0, 1] of
+            r(t|t) = (1 − s)·y(t) + s·C x(t): 0, the measured y(t)
+            (reference/epsac.md); 1, the output of the (realigned) state alone,
+            C x(t), without the feedthrough of the input still in force. Realigned to a state whose output is the measurement,
             the two differ by D·u(t−1) alone: only for a plant with feedthrough.
             With N1 = 0 the row k = 0 then compares the current output, C x(t) +
             D u(t), with its reference: from y(t) = C x(t) + D u(t−1) that row (and
             the rows α carries it into) holds the output where the last input put
             it, a move penalty in disguise, and u(t) keeps part of u(t−1); from
             C x(t) it does not. Measured on the ZMP loop (cart-table at 0.5 m,
-            N2 = 100, Nu = 10, α = 0.9, λ = 0): with ``"output"`` u(t) carries
-            0.69 of u(t−1) (a 13.5 ms lag) and the closed loop has a slow pole at
-            −3.4 s⁻¹; with ``"state"`` none of it, and its poles are −5.1 ± 2.4j s⁻¹.
+            N2 = 100, Nu = 10, α = 0.9, λ = 0): with s = 0 u(t) carries 0.69 of
+            u(t−1) (a 13.5 ms lag) and the closed loop has a slow pole at
+            −3.4 s⁻¹; with s = 1 none of it, and its poles are −5.1 ± 2.4j s⁻¹;
+            in between u(t) carries 0.69·(1 − s) of it.
         weight: move penalty λ ≥ 0 (the paper uses 0).
         robust: the SVD extension's strength in [0, 1]; True is 1, False is 0.
         robust_via: how the strength acts: ``"svd"`` (the extension, G_c replaces
@@ -271,7 +273,7 @@ class Epsac:
         y_min: ArrayLike | None = None,
         y_max: ArrayLike | None = None,
         input_disturbance_hz: float | None = None,
-        reference_start: ReferenceStart = "output",
+        reference_from_state: float = 0.0,
     ) -> None:
         if not isinstance(plant, LinearModel):
             raise ValueError(f"plant must be a LinearModel; got {quote(plant)}")
@@ -289,8 +291,8 @@ class Epsac:
             raise ValueError(f"robust must be a bool or a strength in [0, 1]; got {quote(robust)}")
         if robust_via not in ("svd", "penalty"):
             raise ValueError(f"robust_via must be 'svd' or 'penalty'; got {quote(robust_via)}")
-        if reference_start not in ("output", "state"):
-            raise ValueError(f"reference_start must be 'output' or 'state'; got {quote(reference_start)}")
+        if not (0.0 <= require_real("reference_from_state", reference_from_state) <= 1.0):
+            raise ValueError(f"reference_from_state must be in [0, 1]; got {quote(reference_from_state)}")
         if input_disturbance_hz is not None and not (
             math.isfinite(require_real("input_disturbance_hz", input_disturbance_hz)) and input_disturbance_hz > 0
         ):
@@ -306,9 +308,9 @@ class Epsac:
         self.disturbance = disturbance if disturbance is not None else DisturbanceModel.integrator()
         self.alpha = float(alpha)
         self.robust, self.robust_via = strength, robust_via
-        self.reference_start = reference_start
+        self.reference_from_state = float(reference_from_state)
         design = _design(plant, self.disturbance, n1, n2, nu, self.alpha, float(weight), strength, robust_via,
-                         match_error, reference_start)
+                         match_error, self.reference_from_state)
         self.weight, self.predictor, self.robust_g = design.weight, design.predictor, design.robust_g
         self._rows = self.predictor.steps.size
         self.set_bounds(u_min=u_min, u_max=u_max, y_min=y_min, y_max=y_max)

@@ -17,7 +17,6 @@ evaluates the vectors a caller inspects only when asked for them.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,11 +27,6 @@ from poise.epsac.predictor import Predictor
 from poise.epsac.qp import QpStatus
 
 FloatArray = NDArray[np.float64]
-
-#: Where the reference starts (:class:`~poise.epsac.Epsac`'s ``reference_start``): the measured output, or the
-#: state's output.
-ReferenceStart = Literal["output", "state"]
-
 
 @dataclass(frozen=True, eq=False)
 class LinearMaps:
@@ -66,7 +60,7 @@ class LinearMaps:
 
 
 def linear_maps(plant: LinearModel, disturbance: DisturbanceModel, predictor: Predictor, alpha: float, n2: int,
-                gain: FloatArray, g_used: FloatArray, reference_start: ReferenceStart = "output") -> LinearMaps:
+                gain: FloatArray, g_used: FloatArray, reference_from_state: float = 0.0) -> LinearMaps:
     """Fold the mismatch, the history update, Ȳ, R and U* into matrices on z.
 
     Args:
@@ -75,8 +69,8 @@ def linear_maps(plant: LinearModel, disturbance: DisturbanceModel, predictor: Pr
         n2: the last prediction step N2 (a set-point trajectory has N2 entries).
         gain: (G_usedᵀG_used + λI)⁻¹ G_usedᵀ, the unconstrained law.
         g_used: G_used, the G of the law (the robust G_c or the nominal G).
-        reference_start: where the reference starts, r(t|t): ``"output"`` y(t), or
-            ``"state"`` C x(t) (see :class:`poise.epsac.Epsac`).
+        reference_from_state: the share s of r(t|t) taken from the state's output:
+            r(t|t) = (1 − s)·y(t) + s·C x(t) (see :class:`poise.epsac.Epsac`).
     """
     nx, nh = plant.order, disturbance.history_size
     size = 4 + nx + nh
@@ -90,14 +84,12 @@ def linear_maps(plant: LinearModel, disturbance: DisturbanceModel, predictor: Pr
     y_base[:, x_cols] += predictor.state_rows
     y_base[:, u_col] += predictor.held_input
     y_base[:, d_col] += predictor.held_input - plant.d  # d̂ held, through the state only
-    # r(t+k|t) = α^k r(t|t) + Σ_{m=1..k} α^(k−m) (1−α) w(t+m), rows k = N1 … N2; r(t|t) = y(t) or C x(t).
+    # r(t+k|t) = α^k r(t|t) + Σ_{m=1..k} α^(k−m) (1−α) w(t+m), rows k = N1 … N2; r(t|t) = (1 − s) y(t) + s C x(t).
     steps = predictor.steps
     from_y = alpha ** steps.astype(float)
     reference = np.zeros((steps.size, size))
-    if reference_start == "state":
-        reference[:, x_cols] = np.outer(from_y, plant.c)
-    else:
-        reference[:, y_col] = from_y
+    reference[:, y_col] = (1.0 - reference_from_state) * from_y
+    reference[:, x_cols] = reference_from_state * np.outer(from_y, plant.c)
     reference[:, w_col] = 1.0 - from_y
     lags = steps[:, None] - np.arange(1, n2 + 1)[None, :]
     ref_from_w = np.where(lags >= 0, (1.0 - alpha) * alpha ** np.maximum(lags, 0), 0.0)
