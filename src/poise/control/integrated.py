@@ -66,9 +66,11 @@ FloatArray = NDArray[np.float64]
 #: The ZMP loops of I and NI: the ZMP controller's, with both axes' references from the ZMP
 #: (``reference_from_state = (0, 0)``). Measured on COMAN (2026-12-22): with the ZMP controller's lateral
 #: share of 0.5, I fell under 450 N for 0.1 s forward-left at the pelvis, which the standing posture
-#: stands (it stands on one foot for about a second, and the lateral loop's lower static stiffness lets
-#: the CoM drift off it; with 0.25 I fell forward-left and forward-right), and its CoM still settled
-#: after the open loop's in 4 of 102 pushes (10 with 0); NI, which shares the loop, in 4 of 103 (7).
+#: stands, and its CoM still settled after the open loop's in 4 of 102 pushes (10 with 0); NI, which
+#: shares the loop, in 4 of 103 (7). That push stands I on one foot for over a second: from the ZMP its
+#: lifted foot lands at 2.2 s with the CoM 4 cm ahead of the ankles and it stands; with a lateral share
+#: of 0.25 it lands at 2.4 s with the CoM 12 cm ahead and I falls (also forward-right). A sagittal share
+#: of 0.25 ends the stiff rocking and holds the soft push, but fell there forward-right too.
 INTEGRATED_ZMP = replace(ZMP_CONTROLLER, reference_from_state=(0.0, 0.0))
 
 #: The attitude loops' settings inside I and NI (see the module docstring).

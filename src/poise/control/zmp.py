@@ -104,7 +104,10 @@ class ZmpParams:
             neck: 1.00 s against 0.92), s = 0.5 and s = 1 in none; s = 1 lowered the
             largest sideways force held 2 s (neck 35 → 30 N, pelvis 60–70 → 50 N,
             the standing posture's), s = 0.5 by one grid step on one side at the pelvis
-            (70 → 60 N). Hence (0, 0.5) here (:data:`ZMP_CONTROLLER`).
+            (70 → 60 N); on the G1, s = 0.5 settled later in none of 54 pushes (6 with
+            s = 0), with no harm, but held 35 N sideways at the neck (40) and 50 N at
+            the pelvis (60; the standing posture's 50). Hence (0, 0.5) here
+            (:data:`ZMP_CONTROLLER`).
     """
 
     n1: int = 0
