@@ -172,7 +172,11 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: COMAN, without it in 43 (60 N sideways at the neck: 0.78 s against 1.06 s; the standing posture
 #: 0.47 s), with no new harm on COMAN, the G1 or stiff joints (2026-12-22, the 2-vCPU machine). The
 #: pitch loop keeps its own: without it 20 of 103 settle later, but the robot falls under 450 N
-#: forward-right at the pelvis, which the standing posture stands.
+#: forward-right at the pelvis, which the standing posture stands. Its 0.5 Hz is what leaves the trunk's
+#: slow tail (60 N for 0.1 s forward at the neck: the trunk overshoots upright to −1.4° and returns over a
+#: second; the CoM settles in 1.51 s, the standing posture's in 1.16): at 1 Hz 24 of 102 settle later
+#: (1.14 s there), but it falls under 255 N on the torso's forward diagonals, which the standing posture
+#: stands; at 0.25 Hz 1.88 s there (measured 2026-12-22, the 2-vCPU machine; not shipped).
 ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, zmp_bound=True)
 ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False, input_disturbance_hz=None)
 
