@@ -152,8 +152,8 @@ def test_with_stiff_joints_a_push_the_standing_posture_survives_is_survived(cont
 def test_a_reference_from_the_com_ends_the_stiff_rocking_the_shipped_loop_keeps_going() -> None:
     """Stiff joints, 90 N for 0.1 s backward at the neck: with the shipped ZMP loop (EPSAC's reference from the
     ZMP of the last acceleration, a 13.5 ms lag) the rigid body still rocks heel to toe from 3 s on (measured
-    ±1.8°); with the sagittal reference from the CoM (``reference_from_state`` 1) the CoM settles within 1.5 s and the
-    soles are still. The measured trade-off that keeps it unshipped is in ``ZmpParams.reference_from_state``."""
+    ±1.8°); with the sagittal reference from the CoM (``reference_from_state`` 1) the CoM settles within 1.5 s
+    and the soles are still. The measured trade-off that keeps it unshipped is in ``ZmpParams.reference_from_state``."""
     push = {"peak_n": 90.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}
     scenario = build_scenario({"controller": "zmp", "duration_s": 4.0, "push": push, "actuation": "stiff"}, "test")
     swings = {}

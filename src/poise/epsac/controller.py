@@ -217,8 +217,8 @@ class Epsac:
         reference_from_state: where the reference starts, the share s ∈ [0, 1] of
             r(t|t) = (1 − s)·y(t) + s·C x(t): 0, the measured y(t)
             (reference/epsac.md); 1, the output of the (realigned) state alone,
-            C x(t), without the feedthrough of the input still in force. Realigned to a state whose output is the measurement,
-            the two differ by D·u(t−1) alone: only for a plant with feedthrough.
+            C x(t), without the feedthrough of the input still in force. Realigned to a state
+            whose output is the measurement, the two differ by D·u(t−1) alone (feedthrough only).
             With N1 = 0 the row k = 0 then compares the current output, C x(t) +
             D u(t), with its reference: from y(t) = C x(t) + D u(t−1) that row (and
             the rows α carries it into) holds the output where the last input put

@@ -28,6 +28,7 @@ from poise.epsac.qp import QpStatus
 
 FloatArray = NDArray[np.float64]
 
+
 @dataclass(frozen=True, eq=False)
 class LinearMaps:
     """Everything a sample computes is linear in z = [y, w, u(t−1), x(t), history(t−1), d̂].
