@@ -30,6 +30,8 @@ CASES = [
     # the ZMP controller's faster CoM plan (τ 0.1 s) fell here until it relaxed with 0.5 s while saturated
     ("zmp", {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
     ("integrated-ni", {"peak_n": 160.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
+    # the pitch loop turned forward a trunk that tipped back with the feet, until bounded by its reaction on the ZMP
+    ("integrated-ni", {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
     # the attitude controller's trunk braking at a pelvis push's onset (the seed's first-order reference)
     ("attitude", {"peak_n": 340.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis"}),
     # a held push: the free-body trunk drifting forward without the integral action

@@ -30,7 +30,8 @@ and the robot fell; with these settings it holds that push with the CoM
 within 1 cm. The 10 rad/s² bound (60 before) kept the G1's trunk from braking
 so hard under a sideways push at the neck that I fell where the standing
 posture stood (capacity 0.89 of its; 1.02 with the bound). Their roll loop
-measures the torso from the soles (:data:`INTEGRATED_ROLL`).
+measures the torso from the soles (:data:`INTEGRATED_ROLL`); NI's pitch loop
+is bounded by the trunk's reaction on the ZMP (:data:`INTEGRATED_NI_ATTITUDE`).
 
 The ZMP loops of I and NI are the ZMP controller's (:data:`ZMP_CONTROLLER`:
 the CoM plan relaxes in 0.1 s, 0.5 s while the ankles are saturated) with both
@@ -76,6 +77,18 @@ INTEGRATED_ZMP = replace(ZMP_CONTROLLER, reference_from_state=(0.0, 0.0))
 #: The attitude loops' settings inside I and NI (see the module docstring).
 INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 
+#: NI's pitch loop: :data:`INTEGRATED_ATTITUDE` with its acceleration bounded by the trunk's reaction on the
+#: measured ZMP (``zmp_bound``, as the attitude controller's pitch loop). Measured on COMAN (2026-12-22): 200 N
+#: for 0.1 s backward at the pelvis (103 % of the feet-flat bound) rocks the standing posture on its heels; NI's
+#: loop, straightening a trunk that tipped back with the feet, turned it forward, its reaction drove the feet
+#: further over the heels, and NI fell (its capacity there 185–195 N, the open loop's 200–205 N); bounded, the
+#: trunk turns back with the tip (26°) instead, the feet come down, and NI stands up to 205 N (falls at 215 N).
+#: I's loop stays unbounded: with the bound I stands that push too (205 N) but falls under 450 N forward-left and
+#: forward-right at the pelvis (it stands 440 N; the open loop 450 N, not 460 N, and I unbounded 445 N, not 455 N),
+#: a push that leaves it on one foot for over a second, where the bound is released and a few periods' different
+#: trunk acceleration at the onset decide where the lifted foot lands.
+INTEGRATED_NI_ATTITUDE = replace(INTEGRATED_ATTITUDE, zmp_bound=True)
+
 #: Their roll loop measures the torso from the soles (``from_soles``), as the attitude controller's loops do.
 #: Measured on COMAN with stiff joints (the paper's assumption), 0.1 s half sines on the neck's diagonals that the
 #: standing posture stands: measuring from the vertical, the loop read the whole body rolling on the feet's outer
@@ -91,18 +104,20 @@ class IntegratedNoCompensation(Stabilizer):
 
     name = "integrated-ni"
     compensate = False
+    #: the pitch loop's default settings
+    pitch = INTEGRATED_NI_ATTITUDE
 
     def __init__(self, zmp: ZmpParams | None = None, attitude: AttitudeParams | None = None,
                  roll: AttitudeParams | None = None) -> None:
         super().__init__()
         self.zmp = ZmpController(zmp or INTEGRATED_ZMP)
-        self.attitude = AttitudeController(attitude or INTEGRATED_ATTITUDE, roll or INTEGRATED_ROLL)
+        self.attitude = AttitudeController(attitude or self.pitch, roll or INTEGRATED_ROLL)
 
     @classmethod
     def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "IntegratedNoCompensation":
         """Default parameters but the SVD extension's strength (and how it acts) in all four loops."""
         return cls(zmp=replace(INTEGRATED_ZMP, robust=strength, robust_via=via),
-                   attitude=replace(INTEGRATED_ATTITUDE, robust=strength, robust_via=via),
+                   attitude=replace(cls.pitch, robust=strength, robust_via=via),
                    roll=replace(INTEGRATED_ROLL, robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
@@ -156,3 +171,4 @@ class Integrated(IntegratedNoCompensation):
 
     name = "integrated"
     compensate = True
+    pitch = INTEGRATED_ATTITUDE
