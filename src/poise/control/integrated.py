@@ -105,19 +105,19 @@ class IntegratedNoCompensation(Stabilizer):
     name = "integrated-ni"
     compensate = False
     #: the pitch loop's default settings
-    pitch = INTEGRATED_NI_ATTITUDE
+    pitch_params = INTEGRATED_NI_ATTITUDE
 
     def __init__(self, zmp: ZmpParams | None = None, attitude: AttitudeParams | None = None,
                  roll: AttitudeParams | None = None) -> None:
         super().__init__()
         self.zmp = ZmpController(zmp or INTEGRATED_ZMP)
-        self.attitude = AttitudeController(attitude or self.pitch, roll or INTEGRATED_ROLL)
+        self.attitude = AttitudeController(attitude or self.pitch_params, roll or INTEGRATED_ROLL)
 
     @classmethod
     def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "IntegratedNoCompensation":
         """Default parameters but the SVD extension's strength (and how it acts) in all four loops."""
         return cls(zmp=replace(INTEGRATED_ZMP, robust=strength, robust_via=via),
-                   attitude=replace(cls.pitch, robust=strength, robust_via=via),
+                   attitude=replace(cls.pitch_params, robust=strength, robust_via=via),
                    roll=replace(INTEGRATED_ROLL, robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
@@ -171,4 +171,4 @@ class Integrated(IntegratedNoCompensation):
 
     name = "integrated"
     compensate = True
-    pitch = INTEGRATED_ATTITUDE
+    pitch_params = INTEGRATED_ATTITUDE
