@@ -75,27 +75,25 @@ def test_the_trunk_is_not_braked_over_the_toes_unless_the_feet_rock_sideways() -
     assert pitch_acceleration(ATTITUDE_PITCH, (toes, side - 0.005)) == pitch_acceleration(unbounded, (toes, side - 0.005))
 
 
-def test_the_bound_yields_on_one_foot_and_when_the_trunk_could_no_longer_stop_within_its_range() -> None:
-    """The ZMP at the toes' edge, a trunk turning forward: bounded as above with both feet loaded; released
-    (braking as the unbounded loop does) with one foot bearing 20 N of COMAN's 300 N (the standing soles are
-    not its support), and when the trunk, 20° forward at 4 rad/s, braked at 20 rad/s², would stop 43° forward,
-    past its 29° range (the bound would hold it turning)."""
+def test_the_bound_yields_on_one_foot() -> None:
+    """The ZMP at the toes' edge, the trunk 10° forward and turning forward at 2 rad/s: bounded (not braking)
+    with both feet loaded, released (braking as the unbounded loop does) with one foot bearing 20 N of
+    COMAN's 300 N, where the standing soles are not its support."""
     info = coman_info()
     toes = float(info.support_polygon_m[:, 0].max())
     unbounded = replace(ATTITUDE_PITCH, zmp_bound=False)
 
-    def pitch_acceleration(params: AttitudeParams, pitch_deg: float, rate: float, loads: tuple[float, float]) -> float:
+    def pitch_acceleration(params: AttitudeParams, loads: tuple[float, float]) -> float:
         controller = AttitudeController(params, ATTITUDE_ROLL)
         controller.reset(coman_state(), info)
         state = coman_state(time_s=0.005, zmp_m=np.array([toes, 0.0]), foot_loads_n=np.array(loads),
-                            torso_pitch_rad=info.standing_torso_pitch_rad + np.radians(pitch_deg),
-                            torso_pitch_rate_rad_s=rate)
+                            torso_pitch_rad=info.standing_torso_pitch_rad + np.radians(10.0),
+                            torso_pitch_rate_rad_s=2.0)
         return controller.step(state).torso_pitch_acceleration_rad_s2
 
     both, one = (150.0, 150.0), (280.0, 20.0)
-    assert pitch_acceleration(ATTITUDE_PITCH, 10.0, 2.0, both) >= -1e-9 > pitch_acceleration(unbounded, 10.0, 2.0, both)
-    assert pitch_acceleration(ATTITUDE_PITCH, 10.0, 2.0, one) == pitch_acceleration(unbounded, 10.0, 2.0, one) < -1.0
-    assert pitch_acceleration(ATTITUDE_PITCH, 20.0, 4.0, both) == pitch_acceleration(unbounded, 20.0, 4.0, both) < -1.0
+    assert pitch_acceleration(ATTITUDE_PITCH, both) >= -1e-9 > pitch_acceleration(unbounded, both)
+    assert pitch_acceleration(ATTITUDE_PITCH, one) == pitch_acceleration(unbounded, one) < -1.0
 
 
 def test_from_soles_a_body_rocking_as_one_piece_is_no_error_and_the_roll_loop_feeds_nothing_forward() -> None:

@@ -43,8 +43,7 @@ from numpy.typing import NDArray
 from poise.control.base import Stabilizer
 from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.plan import ReferencePlan
-from poise.control.trunk_reaction import (SINGLE_SUPPORT_LOAD_FRACTION, acceleration_bounds, reaction_lever_m,
-                                          stops_within)
+from poise.control.trunk_reaction import SINGLE_SUPPORT_LOAD_FRACTION, acceleration_bounds, reaction_lever_m
 from poise.physics import GRAVITY_M_S2
 from poise.epsac import DisturbanceModel, Epsac, QpStatus, RobustVia
 from poise.models import double_integrator_model
@@ -100,11 +99,7 @@ class AttitudeParams:
             braking would push it over (the feet take no more of the push's
             angular momentum), nor sent back upright faster than the feet allow.
             Released on one foot (a foot bearing under 10 % of the weight: the
-            standing soles are not the support) and when the trunk, braked at
-            ``max_acceleration_rad_s2``, would no longer stop within
-            ``max_angle_rad`` of upright relative to the soles (at an edge the
-            bound holds the last acceleration, which would run the trunk out of
-            its range).
+            standing soles are not the support).
         side_release_m: the ZMP bound is lifted while the measured ZMP is within
             this distance of the soles' edges across the loop's axis (m): a foot
             rocking on its side edge (see :data:`ATTITUDE_PITCH`).
@@ -174,14 +169,16 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: sensing study), one of twelve 160 N neck pushes the standing posture survives
 #: topples it 2 s after the push (the trunk's return overshoots upright to −18°
 #: and carries the CoM over the heels), where τ_r = 0.3 s stands all twelve.
-#: The bound yields on one foot and when the trunk could no longer stop within its range (``zmp_bound``).
-#: Measured inside NI and I (2026-12-22): bounded throughout, both fell under 450 N for 0.1 s on the pelvis's
-#: forward diagonals, which leave them on one foot, where the standing soles' box is not the support; and at
-#: an edge the bound holds the last acceleration: inside I it held the trunk accelerating forward at 10 rad/s²
-#: while the ZMP sat at the toes under 300 N forward at the pelvis, until the trunk ran 44° forward and I fell
-#: (with the releases it stands, 22°). For this loop the releases left COMAN's, the G1's and the stiff
-#: no-harm grids' outcomes and settling counts as they were; under 450 N on the pelvis's forward diagonals
-#: the trunk turns 18.7° (26.5° before), under 340 N forward there 20.4° (26.0°).
+#: The bound yields on one foot (``zmp_bound``). Measured inside NI and I (2026-12-22): bounded throughout,
+#: both fell under 450 N for 0.1 s on the pelvis's forward diagonals, which leave them on one foot, where the
+#: standing soles' box is not the support. At an edge the bound holds the last acceleration: inside I under
+#: 300 N forward at the pelvis it held the trunk accelerating forward at 10 rad/s² while the ZMP sat at the
+#: toes, until the trunk ran 44° forward and I fell; released when the trunk, braked at its bound, could no
+#: longer stop within ±max_angle_rad, I stood (22°), but this loop at robust strength 0 then fell once in the
+#: sensing study (160 N at the neck, 20 ms delay: braked, the trunk pushed the feet over the toes; held, it
+#: stood at 30°), and no shipped controller needs it (I's loop is unbounded): not shipped. For this loop the
+#: single-support release left COMAN's, the G1's and the stiff no-harm grids' outcomes and settling counts,
+#: and every study's outcomes, as they were.
 #:
 #: The roll loop has no input-disturbance estimate (its integral action): with the 0.5 Hz one the
 #: CoM settled after the standing posture's in 47 of the no-harm study's 104 half-sine pushes on
@@ -266,18 +263,12 @@ class AttitudeController(Stabilizer):
         self.targets = (info.standing_torso_pitch_rad, info.standing_torso_roll_rad)
         self._lever_m = reaction_lever_m(info)
 
-    def _zmp_bounds(self, k: int, axis: AttitudeAxis, state: RobotState, on_feet_rad: float,
-                    on_feet_rate_rad_s: float) -> tuple[float, float] | None:
-        """Axis ``k``'s (0 pitch, 1 roll) acceleration bounds from the trunk's reaction, or None (released:
-        no bound, on one foot, or a trunk at ``on_feet_rad`` from the soles turning at ``on_feet_rate_rad_s``
-        that could no longer stop within its range)."""
-        params = axis.params
-        if not params.zmp_bound:
+    def _zmp_bounds(self, k: int, axis: AttitudeAxis, state: RobotState) -> tuple[float, float] | None:
+        """Axis ``k``'s (0 pitch, 1 roll) acceleration bounds from the trunk's reaction, or None (no bound,
+        or released: on one foot, or the ZMP at a side edge)."""
+        if not axis.params.zmp_bound:
             return None
         if float(np.min(state.foot_loads_n)) < SINGLE_SUPPORT_LOAD_FRACTION * self.info.mass_kg * GRAVITY_M_S2:
-            return None
-        if not stops_within(on_feet_rad - self.targets[k], on_feet_rate_rad_s, params.max_acceleration_rad_s2,
-                            params.max_angle_rad):
             return None
         zmp_m = state.zmp_m
         x_min, y_min, x_max, y_max = self._standing_box()
@@ -298,7 +289,7 @@ class AttitudeController(Stabilizer):
         for k, (axis, (theta, omega), target) in enumerate(zip(self.axes, measured, self.targets)):
             # From the soles: the torso relative to the feet, as the IK realises it.
             on_feet, on_feet_rate = float(theta - tilt[k]), float(omega - tilt_rate[k])
-            bounds = self._zmp_bounds(k, axis, state, on_feet, on_feet_rate)
+            bounds = self._zmp_bounds(k, axis, state)
             if axis.params.from_soles:
                 a = axis.acceleration(on_feet, on_feet_rate, target, bounds)
             else:

@@ -81,12 +81,14 @@ INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 #: measured ZMP (``zmp_bound``, as the attitude controller's pitch loop). Measured on COMAN (2026-12-22): 200 N
 #: for 0.1 s backward at the pelvis (103 % of the feet-flat bound) rocks the standing posture on its heels; NI's
 #: loop, straightening a trunk that tipped back with the feet, turned it forward, its reaction drove the feet
-#: further over the heels, and NI fell (its capacity there 185–195 N, the open loop's 200–205 N); bounded, the
-#: trunk turns back with the tip (26°) instead, the feet come down, and NI stands up to 205 N (falls at 215 N).
-#: I's loop stays unbounded: with the bound I stands that push too (205 N) but falls under 450 N forward-left and
-#: forward-right at the pelvis (it stands 440 N; the open loop 450 N, not 460 N, and I unbounded 445 N, not 455 N),
-#: a push that leaves it on one foot for over a second, where the bound is released and a few periods' different
-#: trunk acceleration at the onset decide where the lifted foot lands.
+#: further over the heels, and NI fell (it stood 185 N, fell at 195 N); bounded, the trunk turns back with the tip
+#: (26°) instead, the feet come down, and NI stands 202.5 N and falls at 205 N (the open loop: 200 N, 202.5 N).
+#: I's loop stays unbounded: bounded, I stands that push too, but on COMAN's no-harm grid it fell under 300 N
+#: forward and 450 N forward-left and forward-right at the pelvis, which the standing posture stands (NI none);
+#: with the bound also released when the trunk could no longer stop within its range it stood the 300 N push,
+#: yet still fell at 450 N (it stands 440 N; the open loop 450 N, not 460 N; I unbounded 445 N, not 455 N): on
+#: one foot for over a second there, a few periods' different trunk acceleration at the onset decide where
+#: the lifted foot lands.
 INTEGRATED_NI_ATTITUDE = replace(INTEGRATED_ATTITUDE, zmp_bound=True)
 
 #: Their roll loop measures the torso from the soles (``from_soles``), as the attitude controller's loops do.

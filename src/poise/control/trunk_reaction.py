@@ -18,9 +18,8 @@ loose). COMAN: k = 8.2 mm per rad/s², so the attitude loop's 20 rad/s² bound
 alone lets the trunk move the ZMP 16 cm, more than the distance from the ankle
 to either edge of the soles (13 cm ahead, 7 cm behind). :func:`acceleration_bounds` keeps the change of
 α from one period to the next within what the measured ZMP's distance to the
-soles' edges allows. The bound yields in two cases (:meth:`poise.control.attitude.AttitudeController`):
-on one foot, where the standing soles are not the support, and when the trunk could no longer stop
-within its range (:func:`stops_within`): there the joints' range comes first.
+soles' edges allows. On one foot the bound yields (:class:`poise.control.attitude.AttitudeController`):
+the standing soles are not the support there.
 """
 
 from __future__ import annotations
@@ -57,9 +56,3 @@ def acceleration_bounds(zmp_m: float, low_m: float, high_m: float, last_rad_s2: 
 
 #: A foot bearing less than this share of the robot's weight leaves it on one foot (single support).
 SINGLE_SUPPORT_LOAD_FRACTION = 0.1
-
-
-def stops_within(angle_rad: float, rate_rad_s: float, max_acceleration_rad_s2: float, limit_rad: float) -> bool:
-    """Whether a trunk at ``angle_rad`` from upright, turning at ``rate_rad_s``, braked at
-    ``max_acceleration_rad_s2``, stops within ±``limit_rad``: |θ + θ̇·|θ̇|/(2·α_max)| < limit."""
-    return abs(angle_rad + rate_rad_s * abs(rate_rad_s) / (2.0 * max_acceleration_rad_s2)) < limit_rad
