@@ -262,13 +262,14 @@ class AttitudeController(Stabilizer):
         self.axes = [AttitudeAxis(self.params, info.ts), AttitudeAxis(self.roll_params, info.ts)]
         self.targets = (info.standing_torso_pitch_rad, info.standing_torso_roll_rad)
         self._lever_m = reaction_lever_m(info)
+        self._single_support_n = SINGLE_SUPPORT_LOAD_FRACTION * info.mass_kg * GRAVITY_M_S2  # below it a foot is off
 
     def _zmp_bounds(self, k: int, axis: AttitudeAxis, state: RobotState) -> tuple[float, float] | None:
         """Axis ``k``'s (0 pitch, 1 roll) acceleration bounds from the trunk's reaction, or None (no bound,
         or released: on one foot, or the ZMP at a side edge)."""
         if not axis.params.zmp_bound:
             return None
-        if float(np.min(state.foot_loads_n)) < SINGLE_SUPPORT_LOAD_FRACTION * self.info.mass_kg * GRAVITY_M_S2:
+        if float(np.min(state.foot_loads_n)) < self._single_support_n:
             return None
         zmp_m = state.zmp_m
         x_min, y_min, x_max, y_max = self._standing_box()
