@@ -16,6 +16,7 @@ from poise.control.attitude import (
     AttitudeController,
     AttitudeParams,
 )
+from poise.control.integrated import INTEGRATED_PITCH
 from poise.models import double_integrator_model
 from poise.types import RobotState
 
@@ -94,6 +95,35 @@ def test_the_bound_yields_on_one_foot() -> None:
     both, one = (150.0, 150.0), (280.0, 20.0)
     assert pitch_acceleration(ATTITUDE_PITCH, both) >= -1e-9 > pitch_acceleration(unbounded, both)
     assert pitch_acceleration(ATTITUDE_PITCH, one) == pitch_acceleration(unbounded, one) < -1.0
+
+
+def test_at_an_edge_the_bound_eases_a_held_acceleration_toward_zero_in_its_release_time() -> None:
+    """I's pitch loop drives the trunk forward (a positive acceleration: it was behind upright and turning back),
+    then the measured ZMP sits at the toes' edge while the trunk, now 10° forward and turning forward, wants
+    braking: with the acceleration held at the edge (release time None) the loop keeps driving it, period after
+    period; with 0.1 s it eases toward zero, to e⁻¹ of itself in 0.1 s (20 periods: 0.95²⁰ = 0.36), never past it."""
+    info = coman_info()
+    toes = float(info.support_polygon_m[:, 0].max())
+
+    def accelerations(params: AttitudeParams) -> np.ndarray:
+        controller = AttitudeController(params, ATTITUDE_ROLL)
+        controller.reset(coman_state(), info)
+        behind = coman_state(time_s=0.005, torso_pitch_rad=info.standing_torso_pitch_rad - np.radians(10.0),
+                             torso_pitch_rate_rad_s=-2.0)
+        out = [controller.step(behind).torso_pitch_acceleration_rad_s2]
+        for k in range(2, 22):
+            ahead = coman_state(time_s=0.005 * k, zmp_m=np.array([toes, 0.0]),
+                                torso_pitch_rad=info.standing_torso_pitch_rad + np.radians(10.0),
+                                torso_pitch_rate_rad_s=2.0)
+            out.append(controller.step(ahead).torso_pitch_acceleration_rad_s2)
+        return np.array(out)
+
+    assert INTEGRATED_PITCH.zmp_bound and INTEGRATED_PITCH.edge_release_time_s == 0.1
+    held = accelerations(replace(INTEGRATED_PITCH, edge_release_time_s=None))
+    eased = accelerations(INTEGRATED_PITCH)
+    assert held[0] == eased[0] > 1.0
+    np.testing.assert_allclose(held, held[0])
+    np.testing.assert_allclose(eased[1:] / eased[0], 0.95 ** np.arange(1, 21), rtol=1e-9)
 
 
 def test_from_soles_a_body_rocking_as_one_piece_is_no_error_and_the_roll_loop_feeds_nothing_forward() -> None:

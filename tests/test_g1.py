@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 from poise.config import build_scenario
+from poise.control.integrated import INTEGRATED_PITCH
 from poise.loop import RunOutcome
 import poise
 from poise.robot.info import robot_info
@@ -230,19 +231,21 @@ def test_open_loop_stands() -> None:
 
 @needs_g1
 def test_integrated_rejects_the_scaled_pelvis_push(model: mujoco.MjModel) -> None:
-    """Under the paper's push scaled to the G1 (192 N, 0.1 s, pelvis) integrated stays up, beating the open loop."""
+    """Under the paper's push scaled to the G1 (192 N, 0.1 s, pelvis) integrated stays up, beating the open loop:
+    its CoM moves less and settles sooner (measured 4.1 against 5.6 cm, 1.57 against 3.49 s). Its pitch loop,
+    bounded by the trunk's reaction on the ZMP, does not brake the trunk while the ZMP is at the toes: the trunk
+    yields to the push within its range (31°; held upright, 0.2°, the CoM ran 6.0 cm) and comes back upright."""
     push = paper_push_at_pelvis(model)
     assert push["peak_n"] == pytest.approx(192.4, abs=0.1)
     integrated, open_loop = run("integrated", push), run("open-loop", push)
-    m = integrated.metrics
+    m, o = integrated.metrics, open_loop.metrics
     assert not integrated.result.fell
-    assert m["torso_pitch_max_deg"] < 3.0
-    assert m["com_dev_max_m"] < 0.08
-    assert m["com_settling_time_s"] < 2.5
+    assert m["com_dev_max_m"] < o["com_dev_max_m"]
+    assert m["com_settling_time_s"] < min(2.5, o["com_settling_time_s"])
     assert abs(m["com_final_offset_m"]) < 0.005
-    o = open_loop.metrics
-    assert m["torso_pitch_max_deg"] < o["torso_pitch_max_deg"]
-    assert open_loop.result.fell or m["com_settling_time_s"] < o["com_settling_time_s"]
+    pitch = np.degrees(integrated.result.log["torso_pitch_true_rad"])
+    assert m["torso_pitch_max_deg"] < np.degrees(INTEGRATED_PITCH.max_angle_rad) + 3.0
+    assert abs(pitch[-1] - pitch[0]) < 2.0
     assert math.isfinite(m["zmp_margin_min_m"])
 
 

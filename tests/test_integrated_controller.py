@@ -24,14 +24,15 @@ def test_both_stay_up_under_the_paper_push() -> None:
 
 def test_compensation_moves_the_hip_by_eq_16_with_its_velocity_and_no_acceleration() -> None:
     """I's pelvis reference is NI's plus Δr(R_ref) − Δr(R_measured) (eq. 16), its velocity NI's plus
-    −U_B/(U_B + L_B)·ω_ref × R_ref·r_com, its acceleration NI's (not fed forward: see the module)."""
+    −U_B/(U_B + L_B)·ω_ref × R_ref·r_com, its acceleration NI's (not fed forward: see the module); NI here
+    runs I's ZMP loops, so the compensation is the only difference."""
     sim = poise.Simulator(poise.Scenario(duration_s=1.0))
     pipeline = poise.BalancePipeline(sim.robot, "integrated")
     state = pipeline.step(sim.reset()).report.state
     tilted = replace(state, torso_pitch_rad=state.torso_pitch_rad + 0.1, torso_roll_rate_rad_s=0.3)
     info = pipeline.info
     references = {}
-    for controller in (IntegratedNoCompensation(), Integrated()):
+    for controller in (IntegratedNoCompensation(zmp=Integrated.zmp_params), Integrated()):
         controller.reset(state, info)
         references[controller.name] = (controller, controller.step(tilted))
     ni, i = references["integrated-ni"][1], references["integrated"][1]

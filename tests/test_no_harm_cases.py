@@ -32,6 +32,9 @@ CASES = [
     ("integrated-ni", {"peak_n": 160.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
     # the pitch loop turned forward a trunk that tipped back with the feet, until bounded by its reaction on the ZMP
     ("integrated-ni", {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
+    ("integrated", {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0}),
+    # bounded, with the acceleration held at the toes' edge, I's trunk was driven forward to 44° (the edge release)
+    ("integrated", {"peak_n": 300.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis"}),
     # the attitude controller's trunk braking at a pelvis push's onset (the seed's first-order reference)
     ("attitude", {"peak_n": 340.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis"}),
     # a held push: the free-body trunk drifting forward without the integral action
@@ -41,7 +44,8 @@ CASES = [
     # the trunk left to turn on (its ZMP bound) while the feet rocked on their outer edges
     ("attitude", {"peak_n": 450.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 45.0}),
     # over a second on one foot: with the ZMP controller's lateral reference share (0.5) in its ZMP loop I fell
-    # here, by 3.1 s (poise.control.integrated.INTEGRATED_ZMP)
+    # here, by 3.1 s (poise.control.integrated.INTEGRATED_ZMP), and with its pitch loop bounded while the ZMP
+    # lay beyond a sole's centre line (poise.control.integrated.INTEGRATED_PITCH)
     ("integrated", {"peak_n": 450.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 45.0}),
 ]
 

@@ -57,15 +57,20 @@ def test_talos_recovers_from_a_modest_pelvis_push(controller: str) -> None:
     assert abs(outcome.metrics["com_final_offset_m"]) < 0.01
 
 
-@pytest.mark.parametrize("controller", ["open-loop", "integrated"])
-def test_talos_stands_a_neck_push_the_standing_posture_stands(controller: str) -> None:
-    """300 N for 0.1 s at the neck (19 N·s high on a 90 kg robot): the open loop stands it, so integrated must.
+def test_talos_stands_a_neck_push_the_standing_posture_stands() -> None:
+    """300 N for 0.1 s at the neck (19 N·s high on a 90 kg robot): the open loop stands it, so integrated must,
+    its CoM moving less (measured 3.4 against 7.5 cm) and its trunk back within 2° of upright 3 s after
+    the push (1.1°; the first-order return's time constant is about 1 s).
 
     With the three-mass compensation's pelvis acceleration fed forward, integrated fell here (trunk
-    pitched 35°, ZMP at the heel): :mod:`poise.control.integrated`.
+    pitched 35°, ZMP at the heel): :mod:`poise.control.integrated`. Its pitch loop, bounded by the trunk's
+    reaction on the ZMP, now lets the trunk turn 13° with the push (1° unbounded, the CoM then 4.1 cm).
     """
     push = {"peak_n": 300.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}
-    outcome = poise.run(build_scenario({"robot": str(TALOS), "controller": controller, "duration_s": 3.0,
-                                           "push": push}, "t"))
-    assert not outcome.result.fell
-    assert outcome.metrics["torso_pitch_max_deg"] < 10.0
+    runs = {c: poise.run(build_scenario({"robot": str(TALOS), "controller": c, "duration_s": 4.0, "push": push}, "t"))
+            for c in ("open-loop", "integrated")}
+    assert not any(outcome.result.fell for outcome in runs.values())
+    ours, theirs = runs["integrated"], runs["open-loop"]
+    assert ours.metrics["com_dev_max_m"] < theirs.metrics["com_dev_max_m"]
+    pitch = np.degrees(ours.result.log["torso_pitch_true_rad"])
+    assert abs(pitch[-1] - pitch[0]) < 2.0

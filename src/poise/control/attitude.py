@@ -103,6 +103,12 @@ class AttitudeParams:
         side_release_m: the ZMP bound is lifted while the measured ZMP is within
             this distance of the soles' edges across the loop's axis (m): a foot
             rocking on its side edge (see :data:`ATTITUDE_PITCH`).
+        edge_release_time_s: at an edge the ZMP bound forbids any change toward
+            it and so holds the last acceleration while the ZMP stays there; with
+            a time constant T (s) it lets that acceleration ease toward zero all
+            the same, by T_s/T of itself per period (None: held), so a trunk
+            braked or driven at the edge is not driven on for as long as the
+            feet rock (:data:`poise.control.integrated.INTEGRATED_PITCH`).
     """
 
     n1: int = 1
@@ -123,6 +129,7 @@ class AttitudeParams:
     feed_forward: bool = True
     zmp_bound: bool = False
     side_release_m: float = 0.01
+    edge_release_time_s: float | None = None
 
 
 #: The seed's first-order reference with a torso plan (τ = 0.1 s, 0.1 rad anti-windup) and a
@@ -176,9 +183,12 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: toes, until the trunk ran 44° forward and I fell; released when the trunk, braked at its bound, could no
 #: longer stop within ±max_angle_rad, I stood (22°), but this loop at robust strength 0 then fell once in the
 #: sensing study (160 N at the neck, 20 ms delay: braked, the trunk pushed the feet over the toes; held, it
-#: stood at 30°), and no shipped controller needs it (I's loop is unbounded): not shipped. For this loop the
-#: single-support release left COMAN's, the G1's and the stiff no-harm grids' outcomes and settling counts,
-#: and every study's outcomes, as they were.
+#: stood at 30°): not shipped. I's and NI's loop instead eases a held acceleration toward zero at an edge
+#: (``edge_release_time_s``, :data:`poise.control.integrated.INTEGRATED_PITCH`); in this loop that easing (0.1 s)
+#: fell under 200 N forward at the G1's pelvis, which the standing posture stands, and settled 47 of COMAN's 104
+#: half-sine pushes later than the standing posture (45 held), so this loop holds (measured 2026-12-22). For this
+#: loop the single-support release left COMAN's, the G1's and the stiff no-harm grids' outcomes and settling
+#: counts, and every study's outcomes, as they were.
 #:
 #: The roll loop has no input-disturbance estimate (its integral action): with the 0.5 Hz one the
 #: CoM settled after the standing posture's in 47 of the no-harm study's 104 half-sine pushes on
@@ -200,6 +210,8 @@ class AttitudeAxis:
     def __init__(self, params: AttitudeParams, ts: float) -> None:
         limit = params.max_acceleration_rad_s2
         self.params = params
+        release_s = params.edge_release_time_s
+        self.edge_relax = 0.0 if release_s is None else min(ts / release_s, 1.0)  # per period, at a ZMP edge
         self.plan = ReferencePlan(params.reference_time_constant_s, ts, params.max_lead_rad)
         free_body = params.return_time_s is not None
         self._ahead_s = np.arange(1, params.n2 + 1) * ts  # s of r(t+s), s = Ts … N2·Ts
@@ -279,7 +291,7 @@ class AttitudeController(Stabilizer):
         if not (side_low + release < side < side_high - release):  # at a side edge, or unmeasured
             return None
         return acceleration_bounds(float(zmp_m[k]), low, high, axis.mpc.u_last, self._lever_m,
-                                   -1.0 if k == 0 else 1.0)
+                                   -1.0 if k == 0 else 1.0, axis.edge_relax)
 
     def torso_motion(self, state: RobotState) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(angle, rate, acceleration) references of (pitch, roll) for the next period."""

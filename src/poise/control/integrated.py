@@ -30,12 +30,12 @@ and the robot fell; with these settings it holds that push with the CoM
 within 1 cm. The 10 rad/s² bound (60 before) kept the G1's trunk from braking
 so hard under a sideways push at the neck that I fell where the standing
 posture stood (capacity 0.89 of its; 1.02 with the bound). Their roll loop
-measures the torso from the soles (:data:`INTEGRATED_ROLL`); NI's pitch loop
-is bounded by the trunk's reaction on the ZMP (:data:`INTEGRATED_NI_ATTITUDE`).
+measures the torso from the soles (:data:`INTEGRATED_ROLL`); their pitch loop
+is bounded by the trunk's reaction on the ZMP (:data:`INTEGRATED_PITCH`).
 
 The ZMP loops of I and NI are the ZMP controller's (:data:`ZMP_CONTROLLER`:
-the CoM plan relaxes in 0.1 s, 0.5 s while the ankles are saturated) with both
-axes' references from the ZMP (:data:`INTEGRATED_ZMP`). They had
+the CoM plan relaxes in 0.1 s, 0.5 s while the ankles are saturated), I's with
+both axes' references from the ZMP (:data:`INTEGRATED_ZMP`). They had
 0.25 s first, then 0.15 s: on stiff joints, with 0.25 s, the rigid body's
 rocking heel to toe under 30 N backward and 60 N forward neck pushes grew until
 they fell, and with 0.1 s the series-elastic COMAN fell under 450 N
@@ -64,32 +64,38 @@ from poise.rotations import rotation_from_pitch_roll
 
 FloatArray = NDArray[np.float64]
 
-#: The ZMP loops of I and NI: the ZMP controller's, with both axes' references from the ZMP
+#: I's ZMP loops: the ZMP controller's, with both axes' references from the ZMP
 #: (``reference_from_state = (0, 0)``). Measured on COMAN (2026-12-22): with the ZMP controller's lateral
 #: share of 0.5, I fell under 450 N for 0.1 s forward-left at the pelvis, which the standing posture
-#: stands, and its CoM still settled after the open loop's in 4 of 102 pushes (10 with 0); NI, which
-#: shares the loop, in 4 of 103 (7). That push stands I on one foot for over a second: from the ZMP its
-#: lifted foot lands at 2.2 s with the CoM 4 cm ahead of the ankles and it stands; with a lateral share
-#: of 0.25 it lands at 2.4 s with the CoM 12 cm ahead and I falls (also forward-right). A sagittal share
-#: of 0.25 ends the stiff rocking and holds the soft push, but fell there forward-right too.
+#: stands, and its CoM still settled after the open loop's in 4 of 102 pushes (10 with 0); with its bounded
+#: pitch loop (:data:`INTEGRATED_PITCH`) it still falls there, forward-right too. That push stands I on one
+#: foot for over a second: from the ZMP its lifted foot lands at 2.2 s with the CoM 4 cm ahead of the
+#: ankles and it stands; with a lateral share of 0.25 it lands at 2.4 s with the CoM 12 cm ahead and I
+#: falls (also forward-right). A sagittal share of 0.25 ends the stiff rocking and holds the soft push, but
+#: fell there forward-right too. NI runs the ZMP controller's loops as they are (``zmp_params``): with its
+#: bounded pitch loop the lateral share of 0.5 costs it nothing on COMAN's, the G1's and stiff joints'
+#: no-harm grids (no fall where the standing posture stands; its CoM settled later than the standing
+#: posture's in 4 of 104, 2 of 54 and 16 of 39 pushes, against 7, 8 and 22 from the ZMP).
 INTEGRATED_ZMP = replace(ZMP_CONTROLLER, reference_from_state=(0.0, 0.0))
 
 #: The attitude loops' settings inside I and NI (see the module docstring).
 INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 
-#: NI's pitch loop: :data:`INTEGRATED_ATTITUDE` with its acceleration bounded by the trunk's reaction on the
-#: measured ZMP (``zmp_bound``, as the attitude controller's pitch loop). Measured on COMAN (2026-12-22): 200 N
-#: for 0.1 s backward at the pelvis (103 % of the feet-flat bound) rocks the standing posture on its heels; NI's
-#: loop, straightening a trunk that tipped back with the feet, turned it forward, its reaction drove the feet
-#: further over the heels, and NI fell (it stood 185 N, fell at 195 N); bounded, the trunk turns back with the tip
-#: (26°) instead, the feet come down, and NI stands 202.5 N and falls at 205 N (the open loop: 200 N, 202.5 N).
-#: I's loop stays unbounded: bounded, I stands that push too, but on COMAN's no-harm grid it fell under 300 N
-#: forward and 450 N forward-left and forward-right at the pelvis, which the standing posture stands (NI none);
-#: with the bound also released when the trunk could no longer stop within its range it stood the 300 N push,
-#: yet still fell at 450 N (it stands 440 N; the open loop 450 N, not 460 N; I unbounded 445 N, not 455 N): on
-#: one foot for over a second there, a few periods' different trunk acceleration at the onset decide where
-#: the lifted foot lands.
-INTEGRATED_NI_ATTITUDE = replace(INTEGRATED_ATTITUDE, zmp_bound=True)
+#: I's and NI's pitch loop: :data:`INTEGRATED_ATTITUDE` with its acceleration bounded by the trunk's reaction on
+#: the measured ZMP (``zmp_bound``, as the attitude controller's pitch loop), the bound lifted while the ZMP lies
+#: beyond a sole's centre line (``side_release_m`` 5 cm: COMAN's soles' centre lines are 7.3 cm from the middle,
+#: the two-foot box's side edges 12.3 cm) and eased at an edge in 0.1 s (``edge_release_time_s``). Measured on
+#: COMAN (2026-12-22): 200 N for 0.1 s backward at the pelvis (103 % of the feet-flat bound) rocks the standing
+#: posture on its heels; the unbounded loop, straightening a trunk that tipped back with the feet, turned it
+#: forward, its reaction drove the feet further over the heels, and I and NI fell (NI stood 185 N, fell at
+#: 195 N); bounded, the trunk turns back with the tip, the feet come down flat, and both stand. Bounded with a
+#: 1 cm side release and the acceleration held at an edge, NI stood every push of the no-harm grids, but I fell
+#: under 300 N forward at the pelvis (the bound held its trunk accelerating forward at 10 rad/s² for 0.35 s with
+#: the ZMP at the toes: 44°) and under 450 N on the pelvis's forward diagonals (it held +10 rad/s² 25 ms longer
+#: at the onset, while the far foot unloaded, and the lifted foot landed elsewhere: the standing posture stands
+#: 450 N there, not 460 N); eased in 0.1 s, I stands 300 N (27°); released beyond the soles' centre lines, the
+#: diagonals too. Eased alone it still fell on the diagonals, released alone at 300 N.
+INTEGRATED_PITCH = replace(INTEGRATED_ATTITUDE, zmp_bound=True, side_release_m=0.05, edge_release_time_s=0.1)
 
 #: Their roll loop measures the torso from the soles (``from_soles``), as the attitude controller's loops do.
 #: Measured on COMAN with stiff joints (the paper's assumption), 0.1 s half sines on the neck's diagonals that the
@@ -106,20 +112,20 @@ class IntegratedNoCompensation(Stabilizer):
 
     name = "integrated-ni"
     compensate = False
-    #: the pitch loop's default settings
-    pitch_params = INTEGRATED_NI_ATTITUDE
+    #: the ZMP loops' settings: the ZMP controller's own (NI runs the two controllers side by side, uncoupled)
+    zmp_params = ZMP_CONTROLLER
 
     def __init__(self, zmp: ZmpParams | None = None, attitude: AttitudeParams | None = None,
                  roll: AttitudeParams | None = None) -> None:
         super().__init__()
-        self.zmp = ZmpController(zmp or INTEGRATED_ZMP)
-        self.attitude = AttitudeController(attitude or self.pitch_params, roll or INTEGRATED_ROLL)
+        self.zmp = ZmpController(zmp or self.zmp_params)
+        self.attitude = AttitudeController(attitude or INTEGRATED_PITCH, roll or INTEGRATED_ROLL)
 
     @classmethod
     def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "IntegratedNoCompensation":
         """Default parameters but the SVD extension's strength (and how it acts) in all four loops."""
-        return cls(zmp=replace(INTEGRATED_ZMP, robust=strength, robust_via=via),
-                   attitude=replace(cls.pitch_params, robust=strength, robust_via=via),
+        return cls(zmp=replace(cls.zmp_params, robust=strength, robust_via=via),
+                   attitude=replace(INTEGRATED_PITCH, robust=strength, robust_via=via),
                    roll=replace(INTEGRATED_ROLL, robust=strength, robust_via=via))
 
     def _start(self, state: RobotState, info: RobotInfo) -> None:
@@ -173,4 +179,4 @@ class Integrated(IntegratedNoCompensation):
 
     name = "integrated"
     compensate = True
-    pitch_params = INTEGRATED_ATTITUDE
+    zmp_params = INTEGRATED_ZMP

@@ -38,20 +38,26 @@ def reaction_lever_m(info: RobotInfo) -> float:
 
 
 def acceleration_bounds(zmp_m: float, low_m: float, high_m: float, last_rad_s2: float, lever_m: float,
-                        sign: float) -> tuple[float, float]:
+                        sign: float, relax: float = 0.0) -> tuple[float, float]:
     """The angular accelerations (rad/s², low, high) whose change from ``last_rad_s2`` keeps the ZMP in [low, high].
 
     Δp = sign·k·Δα along the axis (sign −1 for pitch and x, +1 for roll and y);
     a ZMP already beyond an edge leaves no room toward it (and no push back
-    either: the bound only forbids making it worse). A NaN ZMP (no foot
-    loaded) bounds nothing.
+    either: the bound only forbids making it worse). At an edge that holds
+    the last acceleration α for as long as the ZMP stays there; ``relax``
+    (0 ≤ r ≤ 1, per period) lets it ease toward zero all the same, to
+    (1 − r)·α: a first-order release with time constant T_s/r. A NaN ZMP
+    (no foot loaded) bounds nothing.
     """
     if not math.isfinite(zmp_m):
         return -math.inf, math.inf
     room_high, room_low = max(high_m - zmp_m, 0.0) / lever_m, max(zmp_m - low_m, 0.0) / lever_m
     if sign > 0:
-        return last_rad_s2 - room_low, last_rad_s2 + room_high
-    return last_rad_s2 - room_high, last_rad_s2 + room_low
+        low, high = last_rad_s2 - room_low, last_rad_s2 + room_high
+    else:
+        low, high = last_rad_s2 - room_high, last_rad_s2 + room_low
+    eased = (1.0 - relax) * last_rad_s2  # between the last acceleration and zero
+    return min(low, eased), max(high, eased)
 
 
 #: A foot bearing less than this share of the robot's weight leaves it on one foot (single support).
