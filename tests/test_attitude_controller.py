@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from sim_helpers import PAPER_PUSH, coman_info, coman_state, run
 
@@ -124,6 +125,13 @@ def test_at_an_edge_the_bound_eases_a_held_acceleration_toward_zero_in_its_relea
     assert held[0] == eased[0] > 1.0
     np.testing.assert_allclose(held, held[0])
     np.testing.assert_allclose(eased[1:] / eased[0], 0.95 ** np.arange(1, 21), rtol=1e-9)
+
+
+def test_a_release_time_that_is_not_positive_is_refused() -> None:
+    """0 s or a negative time constant would ease past zero or divide by nothing: a ValueError naming it."""
+    for bad in (0.0, -0.1, float("nan")):
+        with pytest.raises(ValueError, match="edge_release_time_s"):
+            AttitudeAxis(replace(INTEGRATED_PITCH, edge_release_time_s=bad), 0.005)
 
 
 def test_from_soles_a_body_rocking_as_one_piece_is_no_error_and_the_roll_loop_feeds_nothing_forward() -> None:

@@ -211,6 +211,8 @@ class AttitudeAxis:
         limit = params.max_acceleration_rad_s2
         self.params = params
         release_s = params.edge_release_time_s
+        if release_s is not None and not release_s > 0.0:
+            raise ValueError(f"edge_release_time_s must be > 0 s, or None (held); got {release_s!r}")
         self.edge_relax = 0.0 if release_s is None else min(ts / release_s, 1.0)  # per period, at a ZMP edge
         self.plan = ReferencePlan(params.reference_time_constant_s, ts, params.max_lead_rad)
         free_body = params.return_time_s is not None

@@ -94,7 +94,9 @@ INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 #: the ZMP at the toes: 44°) and under 450 N on the pelvis's forward diagonals (it held +10 rad/s² 25 ms longer
 #: at the onset, while the far foot unloaded, and the lifted foot landed elsewhere: the standing posture stands
 #: 450 N there, not 460 N); eased in 0.1 s, I stands 300 N (27°); released beyond the soles' centre lines, the
-#: diagonals too. Eased alone it still fell on the diagonals, released alone at 300 N.
+#: diagonals too. Eased alone it still fell on the diagonals, released alone at 300 N. The price: with the CoM
+#: 20 % lower than modelled (the robustness study) NI stands five fewer backward pushes (48 of 54, 53 before);
+#: those five stand with the plain bound (1 cm side release, the acceleration held) and this ZMP loop (measured).
 INTEGRATED_PITCH = replace(INTEGRATED_ATTITUDE, zmp_bound=True, side_release_m=0.05, edge_release_time_s=0.1)
 
 #: Their roll loop measures the torso from the soles (``from_soles``), as the attitude controller's loops do.
