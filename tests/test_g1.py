@@ -232,7 +232,7 @@ def test_open_loop_stands() -> None:
 @needs_g1
 def test_integrated_rejects_the_scaled_pelvis_push(model: mujoco.MjModel) -> None:
     """Under the paper's push scaled to the G1 (192 N, 0.1 s, pelvis) integrated stays up, beating the open loop:
-    its CoM moves less and settles sooner (measured 4.1 against 5.6 cm, 1.57 against 3.49 s). Its pitch loop,
+    its CoM moves less and settles sooner (measured 4.0 against 5.6 cm, 1.57 against 3.49 s). Its pitch loop,
     bounded by the trunk's reaction on the ZMP, does not brake the trunk while the ZMP is at the toes: the trunk
     yields to the push within its range (31°; held upright, 0.2°, the CoM ran 6.0 cm) and comes back upright."""
     push = paper_push_at_pelvis(model)

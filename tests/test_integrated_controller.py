@@ -24,15 +24,14 @@ def test_both_stay_up_under_the_paper_push() -> None:
 
 def test_compensation_moves_the_hip_by_eq_16_with_its_velocity_and_no_acceleration() -> None:
     """I's pelvis reference is NI's plus Δr(R_ref) − Δr(R_measured) (eq. 16), its velocity NI's plus
-    −U_B/(U_B + L_B)·ω_ref × R_ref·r_com, its acceleration NI's (not fed forward: see the module); NI here
-    runs I's ZMP loops, so the compensation is the only difference."""
+    −U_B/(U_B + L_B)·ω_ref × R_ref·r_com, its acceleration NI's (not fed forward: see the module)."""
     sim = poise.Simulator(poise.Scenario(duration_s=1.0))
     pipeline = poise.BalancePipeline(sim.robot, "integrated")
     state = pipeline.step(sim.reset()).report.state
     tilted = replace(state, torso_pitch_rad=state.torso_pitch_rad + 0.1, torso_roll_rate_rad_s=0.3)
     info = pipeline.info
     references = {}
-    for controller in (IntegratedNoCompensation(zmp=Integrated.zmp_params), Integrated()):
+    for controller in (IntegratedNoCompensation(), Integrated()):
         controller.reset(state, info)
         references[controller.name] = (controller, controller.step(tilted))
     ni, i = references["integrated-ni"][1], references["integrated"][1]
@@ -51,9 +50,34 @@ def test_compensation_moves_the_hip_by_eq_16_with_its_velocity_and_no_accelerati
     np.testing.assert_array_equal(i.pelvis_acceleration_m_s2, ni.pelvis_acceleration_m_s2)
 
 
+def test_a_body_rocking_on_its_feet_as_one_piece_moves_no_hip() -> None:
+    """COMAN rocked 3° forward on its toes as one piece (torso and soles tilted alike): the upper body has not
+    turned about the hips, so I's compensation moves the hip by only what the attitude loops' next step turns
+    the trunk (under 1 mm), where the turn read from the vertical would move it by 6 mm."""
+    sim = poise.Simulator(poise.Scenario(duration_s=1.0))
+    pipeline = poise.BalancePipeline(sim.robot, "integrated")
+    state = pipeline.step(sim.reset()).report.state
+    rock = np.radians(3.0)
+    rocked = replace(state, torso_pitch_rad=state.torso_pitch_rad + rock,
+                     support_tilt_rad=state.support_tilt_rad + np.array([rock, 0.0]))
+    info = pipeline.info
+    references = {}
+    for controller in (IntegratedNoCompensation(), Integrated()):
+        controller.reset(state, info)
+        references[controller.name] = controller.step(rocked)
+    moved = references["integrated"].pelvis_position_m - references["integrated-ni"].pelvis_position_m
+    assert np.linalg.norm(moved) < 1e-3
+    standing_t = rotation_from_pitch_roll(info.standing_torso_pitch_rad, info.standing_torso_roll_rad).T
+    masses, r_com = (info.upper_body_mass_kg, info.leg_mass_kg), info.upper_body_com_from_hip_m
+    from_vertical = hip_compensation(rotation_from_pitch_roll(rocked.torso_pitch_rad, rocked.torso_roll_rad)
+                                     @ standing_t, r_com, *masses)
+    assert np.linalg.norm(from_vertical) > 0.005
+
+
 def test_returns_to_the_initial_posture() -> None:
-    """After the push the CoM returns to within 5 mm of where it stood, the trunk upright."""
-    outcome = run("integrated", duration_s=5.0, push=NECK_PUSH)
+    """After the push the CoM returns to within 5 mm of where it stood, the trunk upright 4.5 s after it (0.4°:
+    it turned 17° with the push and returns with the first-order reference's time constant of about 1 s)."""
+    outcome = run("integrated", duration_s=6.0, push=NECK_PUSH)
     assert abs(outcome.metrics["com_final_offset_m"]) < 0.005
     log = outcome.result.log
     assert abs(np.degrees(log["torso_pitch_true_rad"][-1])) < 1.0

@@ -43,9 +43,9 @@ CASES = [
     ("attitude", {"peak_n": 300.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 90.0}),
     # the trunk left to turn on (its ZMP bound) while the feet rocked on their outer edges
     ("attitude", {"peak_n": 450.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 45.0}),
-    # over a second on one foot: with the ZMP controller's lateral reference share (0.5) in its ZMP loop I fell
-    # here, by 3.1 s (poise.control.integrated.INTEGRATED_ZMP), and with its pitch loop bounded while the ZMP
-    # lay beyond a sole's centre line (poise.control.integrated.INTEGRATED_PITCH)
+    # over a second on one foot, a stance foot rolled on its outer edge: I fell here with its compensation's
+    # measured turn from the vertical and the ZMP controller's lateral reference, and with its pitch loop
+    # bounded while the ZMP lay beyond a sole's centre line (poise.control.integrated)
     ("integrated", {"peak_n": 450.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 45.0}),
 ]
 

@@ -9,7 +9,15 @@ three-mass compensation of the seed's equation (16): the hip moves by
 the CoM of pelvis and upper body where it was, and the two controllers are
 decoupled. Because each reference starts from the measured state, the hip
 moves by the change of Δr from the measured to the reference torso
-orientation, with its velocity (d/dt of R·r_com = ω × R·r_com).
+orientation, with its velocity (d/dt of R·r_com = ω × R·r_com). Both are the
+torso's turn relative to the soles: the attitude loops' plan moves the torso
+relative to the feet, as the IK realises it, and a whole body rocking on its
+feet turns no upper body about the hips. Measured on COMAN (2026-12-22), the
+measured turn taken from the vertical instead read the soles' tilt as a turn
+to undo and moved the hip for it: under 450 N for 0.1 s on the pelvis's
+forward diagonals, a stance foot rolled 5° on its outer edge for over a second,
+I's CoM settled in 1.83 and 2.01 s (1.17 and 1.26 s relative to the soles) and
+with the ZMP controller's lateral reference it fell there.
 
 Its acceleration, −U_B/(U_B + L_B)·(α × R·r_com + ω × (ω × R·r_com)), is not
 fed forward. Measured on PAL's Talos (examples/talos_urdf.yaml: U_B 0.61 of
@@ -34,8 +42,17 @@ measures the torso from the soles (:data:`INTEGRATED_ROLL`); their pitch loop
 is bounded by the trunk's reaction on the ZMP (:data:`INTEGRATED_PITCH`).
 
 The ZMP loops of I and NI are the ZMP controller's (:data:`ZMP_CONTROLLER`:
-the CoM plan relaxes in 0.1 s, 0.5 s while the ankles are saturated), I's with
-both axes' references from the ZMP (:data:`INTEGRATED_ZMP`). They had
+the CoM plan relaxes in 0.1 s, 0.5 s while the ankles are saturated, the
+lateral reference starts halfway between the ZMP and the CoM). Measured on
+COMAN (2026-12-22): with the lateral reference from the ZMP alone their CoM
+settled after the open loop's in 10 (I) and 7 (NI) of the no-harm study's 104
+half-sine pushes, all sideways; halfway, 1 and 4 (the G1: 0 and 2 of 54, 8
+and 8 before; stiff joints: 16 and 16 of 39, 23 and 25), with no fall where
+the standing posture stands, at the cost of 5–10 N of the sideways forces held
+2 s on the G1 (neck 35 N, the open loop 30; pelvis 50 N, the open loop's).
+With the compensation's measured turn from the vertical (above) I fell with
+it under 450 N on the pelvis's forward diagonals, which the standing posture
+stands: a push that leaves it on one foot for over a second. They had
 0.25 s first, then 0.15 s: on stiff joints, with 0.25 s, the rigid body's
 rocking heel to toe under 30 N backward and 60 N forward neck pushes grew until
 they fell, and with 0.1 s the series-elastic COMAN fell under 450 N
@@ -63,20 +80,6 @@ from poise.models import hip_compensation
 from poise.rotations import rotation_from_pitch_roll
 
 FloatArray = NDArray[np.float64]
-
-#: I's ZMP loops: the ZMP controller's, with both axes' references from the ZMP
-#: (``reference_from_state = (0, 0)``). Measured on COMAN (2026-12-22): with the ZMP controller's lateral
-#: share of 0.5, I fell under 450 N for 0.1 s forward-left at the pelvis, which the standing posture
-#: stands, and its CoM still settled after the open loop's in 4 of 102 pushes (10 with 0); with its bounded
-#: pitch loop (:data:`INTEGRATED_PITCH`) it still falls there, forward-right too. That push stands I on one
-#: foot for over a second: from the ZMP its lifted foot lands at 2.2 s with the CoM 4 cm ahead of the
-#: ankles and it stands; with a lateral share of 0.25 it lands at 2.4 s with the CoM 12 cm ahead and I
-#: falls (also forward-right). A sagittal share of 0.25 ends the stiff rocking and holds the soft push, but
-#: fell there forward-right too. NI runs the ZMP controller's loops as they are (``zmp_params``): with its
-#: bounded pitch loop the lateral share of 0.5 costs it nothing on COMAN's, the G1's and stiff joints'
-#: no-harm grids (no fall where the standing posture stands; its CoM settled later than the standing
-#: posture's in 4 of 104, 2 of 54 and 16 of 39 pushes, against 7, 8 and 22 from the ZMP).
-INTEGRATED_ZMP = replace(ZMP_CONTROLLER, reference_from_state=(0.0, 0.0))
 
 #: The attitude loops' settings inside I and NI (see the module docstring).
 INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
@@ -114,19 +117,17 @@ class IntegratedNoCompensation(Stabilizer):
 
     name = "integrated-ni"
     compensate = False
-    #: the ZMP loops' settings: the ZMP controller's own (NI runs the two controllers side by side, uncoupled)
-    zmp_params = ZMP_CONTROLLER
 
     def __init__(self, zmp: ZmpParams | None = None, attitude: AttitudeParams | None = None,
                  roll: AttitudeParams | None = None) -> None:
         super().__init__()
-        self.zmp = ZmpController(zmp or self.zmp_params)
+        self.zmp = ZmpController(zmp or ZMP_CONTROLLER)
         self.attitude = AttitudeController(attitude or INTEGRATED_PITCH, roll or INTEGRATED_ROLL)
 
     @classmethod
     def with_robust_strength(cls, strength: float, via: RobustVia = "svd") -> "IntegratedNoCompensation":
         """Default parameters but the SVD extension's strength (and how it acts) in all four loops."""
-        return cls(zmp=replace(cls.zmp_params, robust=strength, robust_via=via),
+        return cls(zmp=replace(ZMP_CONTROLLER, robust=strength, robust_via=via),
                    attitude=replace(INTEGRATED_PITCH, robust=strength, robust_via=via),
                    roll=replace(INTEGRATED_ROLL, robust=strength, robust_via=via))
 
@@ -159,7 +160,8 @@ class IntegratedNoCompensation(Stabilizer):
 
     def _compensation(self, state: RobotState, angle: FloatArray,
                       rate: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """The hip's move from the measured to the reference torso orientation (eq. 16), and its velocity."""
+        """The hip's move from the measured to the reference torso orientation relative to the soles (eq. 16), and
+        its velocity."""
         info, standing_t = self.info, self._standing_t
         r_com = info.upper_body_com_from_hip_m
         ratio = info.upper_body_mass_kg / (info.upper_body_mass_kg + info.leg_mass_kg)
@@ -167,10 +169,11 @@ class IntegratedNoCompensation(Stabilizer):
         def turn(pitch: float, roll: float) -> FloatArray:
             return rotation_from_pitch_roll(pitch, roll) @ standing_t  # the turn from standing
 
-        reference = turn(angle[0], angle[1])
+        reference = turn(angle[0], angle[1])  # the plan's, relative to the soles
+        tilt = state.support_tilt_rad
+        measured = turn(state.torso_pitch_rad - float(tilt[0]), state.torso_roll_rad - float(tilt[1]))
         shift = (hip_compensation(reference, r_com, info.upper_body_mass_kg, info.leg_mass_kg)
-                 - hip_compensation(turn(state.torso_pitch_rad, state.torso_roll_rad), r_com,
-                                    info.upper_body_mass_kg, info.leg_mass_kg))
+                 - hip_compensation(measured, r_com, info.upper_body_mass_kg, info.leg_mass_kg))
         # −ratio · ω × (R r_com) in plain floats (3-vectors: numpy's calls cost more than the sums)
         spin = cross((float(rate[1]), float(rate[0]), 0.0), (reference @ r_com).tolist())
         return shift, np.array([-ratio * c for c in spin])
@@ -181,4 +184,3 @@ class Integrated(IntegratedNoCompensation):
 
     name = "integrated"
     compensate = True
-    zmp_params = INTEGRATED_ZMP
