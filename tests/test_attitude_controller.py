@@ -127,6 +127,29 @@ def test_at_an_edge_the_bound_eases_a_held_acceleration_toward_zero_in_its_relea
     np.testing.assert_allclose(eased[1:] / eased[0], 0.95 ** np.arange(1, 21), rtol=1e-9)
 
 
+def test_i_and_nis_bound_holds_between_the_soles_centre_lines() -> None:
+    """I's and NI's pitch loop at the toes' edge, the trunk 10° forward and turning forward at 2 rad/s: with the
+    measured ZMP 7.0 cm to the side (inside the outer sole's centre line, 7.26 cm on COMAN: the release is a sole's
+    half-width, 5 cm, from the spec) the bound holds and the trunk is not braked; at 7.5 cm the bound is lifted and
+    the loop brakes as the unbounded one does."""
+    info = coman_info()
+    toes = float(info.support_polygon_m[:, 0].max())
+    assert 0.5 * (info.sole_y_m[1] - info.sole_y_m[0]) == 0.05
+
+    def pitch_acceleration(params: AttitudeParams, side_m: float) -> float:
+        controller = AttitudeController(params, ATTITUDE_ROLL)
+        controller.reset(coman_state(), info)
+        state = coman_state(time_s=0.005, zmp_m=np.array([toes, side_m]),
+                            torso_pitch_rad=info.standing_torso_pitch_rad + np.radians(10.0),
+                            torso_pitch_rate_rad_s=2.0)
+        return controller.step(state).torso_pitch_acceleration_rad_s2
+
+    unbounded = replace(INTEGRATED_PITCH, zmp_bound=False)
+    assert INTEGRATED_PITCH.side_release_m is None
+    assert pitch_acceleration(INTEGRATED_PITCH, 0.070) >= -1e-9 > pitch_acceleration(unbounded, 0.070)
+    assert pitch_acceleration(INTEGRATED_PITCH, 0.075) == pitch_acceleration(unbounded, 0.075) < -1.0
+
+
 def test_a_release_time_that_is_not_positive_is_refused() -> None:
     """0 s or a negative time constant would ease past zero or divide by nothing: a ValueError naming it."""
     for bad in (0.0, -0.1, float("nan")):

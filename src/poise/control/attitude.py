@@ -102,7 +102,11 @@ class AttitudeParams:
             standing soles are not the support).
         side_release_m: the ZMP bound is lifted while the measured ZMP is within
             this distance of the soles' edges across the loop's axis (m): a foot
-            rocking on its side edge (see :data:`ATTITUDE_PITCH`).
+            rocking on its side edge (see :data:`ATTITUDE_PITCH`). None: a sole's
+            half-extent across the axis (the robot's ``sole_y_m`` for the pitch
+            loop), so the bound holds only while the ZMP lies between the outer
+            soles' centre lines: beyond one, that foot bears nearly all the load
+            (:data:`poise.control.integrated.INTEGRATED_PITCH`).
         edge_release_time_s: at an edge the ZMP bound forbids any change toward
             it and so holds the last acceleration while the ZMP stays there; with
             a time constant T (s) it lets that acceleration ease toward zero all
@@ -128,7 +132,7 @@ class AttitudeParams:
     from_soles: bool = False
     feed_forward: bool = True
     zmp_bound: bool = False
-    side_release_m: float = 0.01
+    side_release_m: float | None = 0.01
     edge_release_time_s: float | None = None
 
 
@@ -290,6 +294,9 @@ class AttitudeController(Stabilizer):
         extent = ((x_min, x_max), (y_min, y_max))  # along x (pitch), along y (roll)
         (low, high), (side_low, side_high) = extent[k], extent[1 - k]
         side, release = float(zmp_m[1 - k]), axis.params.side_release_m
+        if release is None:  # a sole's half-extent across the axis: the outer soles' centre lines
+            extent = self.info.sole_x_m if k == 1 else self.info.sole_y_m
+            release = 0.5 * (extent[1] - extent[0])
         if not (side_low + release < side < side_high - release):  # at a side edge, or unmeasured
             return None
         return acceleration_bounds(float(zmp_m[k]), low, high, axis.mpc.u_last, self._lever_m,

@@ -86,8 +86,9 @@ INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 
 #: I's and NI's pitch loop: :data:`INTEGRATED_ATTITUDE` with its acceleration bounded by the trunk's reaction on
 #: the measured ZMP (``zmp_bound``, as the attitude controller's pitch loop), the bound lifted while the ZMP lies
-#: beyond a sole's centre line (``side_release_m`` 5 cm: COMAN's soles' centre lines are 7.3 cm from the middle,
-#: the two-foot box's side edges 12.3 cm) and eased at an edge in 0.1 s (``edge_release_time_s``). Measured on
+#: beyond the outer soles' centre lines (``side_release_m`` None: a sole's half-width from the robot's spec, 5 cm on
+#: COMAN, whose soles' centre lines are 7.3 cm from the middle and the two-foot box's side edges 12.3 cm, 3.5 cm
+#: on the G1) and eased at an edge in 0.1 s (``edge_release_time_s``). Measured on
 #: COMAN (2026-12-22): 200 N for 0.1 s backward at the pelvis (103 % of the feet-flat bound) rocks the standing
 #: posture on its heels; the unbounded loop, straightening a trunk that tipped back with the feet, turned it
 #: forward, its reaction drove the feet further over the heels, and I and NI fell (NI stood 185 N, fell at
@@ -100,7 +101,7 @@ INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 #: diagonals too. Eased alone it still fell on the diagonals, released alone at 300 N. The price: with the CoM
 #: 20 % lower than modelled (the robustness study) NI stands five fewer backward pushes (48 of 54, 53 before);
 #: those five stand with the plain bound (1 cm side release, the acceleration held) and this ZMP loop (measured).
-INTEGRATED_PITCH = replace(INTEGRATED_ATTITUDE, zmp_bound=True, side_release_m=0.05, edge_release_time_s=0.1)
+INTEGRATED_PITCH = replace(INTEGRATED_ATTITUDE, zmp_bound=True, side_release_m=None, edge_release_time_s=0.1)
 
 #: Their roll loop measures the torso from the soles (``from_soles``), as the attitude controller's loops do.
 #: Measured on COMAN with stiff joints (the paper's assumption), 0.1 s half sines on the neck's diagonals that the
