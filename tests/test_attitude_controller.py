@@ -52,50 +52,41 @@ def test_stays_up_under_the_paper_push_at_the_neck() -> None:
     assert outcome.metrics["com_settling_time_s"] < 1.5
 
 
+def braking_at_the_toes(params: AttitudeParams, side_m: float = 0.0,
+                        loads: tuple[float, float] = (150.0, 150.0)) -> float:
+    """The pitch acceleration (rad/s²) of a loop started standing, one period later with the trunk 10° forward
+    and still turning forward at 2 rad/s, the measured ZMP at the toes' edge and ``side_m`` to the side, the
+    feet bearing ``loads``: negative is braking."""
+    info = coman_info()
+    toes = float(info.support_polygon_m[:, 0].max())
+    controller = AttitudeController(params, ATTITUDE_ROLL)
+    controller.reset(coman_state(), info)
+    state = coman_state(time_s=0.005, zmp_m=np.array([toes, side_m]), foot_loads_n=np.array(loads),
+                        torso_pitch_rad=info.standing_torso_pitch_rad + np.radians(10.0), torso_pitch_rate_rad_s=2.0)
+    return controller.step(state).torso_pitch_acceleration_rad_s2
+
+
 def test_the_trunk_is_not_braked_over_the_toes_unless_the_feet_rock_sideways() -> None:
     """The trunk 10° forward of the soles and still turning forward at 2 rad/s, the measured ZMP at the toes'
     edge: braking it (a backward angular acceleration) would push the ZMP over the edge, so the shipped pitch
     loop does not brake, while the same loop without the ZMP bound does; with the ZMP also at a side edge
     (a foot rocking sideways) the bound is lifted and it brakes."""
-    info = coman_info()
-    toes = float(info.support_polygon_m[:, 0].max())
-    side = float(info.support_polygon_m[:, 1].max())
-
-    def state(t: float, zmp: tuple[float, float], pitch: float = 0.0, rate: float = 0.0) -> RobotState:
-        return coman_state(time_s=t, zmp_m=np.array(zmp), torso_pitch_rad=info.standing_torso_pitch_rad + pitch,
-                           torso_pitch_rate_rad_s=rate)
-
-    def pitch_acceleration(params: AttitudeParams, zmp: tuple[float, float]) -> float:
-        controller = AttitudeController(params, ATTITUDE_ROLL)
-        controller.reset(state(0.0, (0.0, 0.0)), info)
-        return controller.step(state(0.005, zmp, np.radians(10.0), 2.0)).torso_pitch_acceleration_rad_s2
-
+    side = float(coman_info().support_polygon_m[:, 1].max())
     assert ATTITUDE_PITCH.zmp_bound
     unbounded = replace(ATTITUDE_PITCH, zmp_bound=False)
-    assert pitch_acceleration(unbounded, (toes, 0.0)) < -1.0  # braking
-    assert pitch_acceleration(ATTITUDE_PITCH, (toes, 0.0)) >= -1e-9
-    assert pitch_acceleration(ATTITUDE_PITCH, (toes, side - 0.005)) == pitch_acceleration(unbounded, (toes, side - 0.005))
+    assert braking_at_the_toes(unbounded) < -1.0  # braking
+    assert braking_at_the_toes(ATTITUDE_PITCH) >= -1e-9
+    assert braking_at_the_toes(ATTITUDE_PITCH, side - 0.005) == braking_at_the_toes(unbounded, side - 0.005)
 
 
 def test_the_bound_yields_on_one_foot() -> None:
     """The ZMP at the toes' edge, the trunk 10° forward and turning forward at 2 rad/s: bounded (not braking)
     with both feet loaded, released (braking as the unbounded loop does) with one foot bearing 20 N of
     COMAN's 300 N, where the standing soles are not its support."""
-    info = coman_info()
-    toes = float(info.support_polygon_m[:, 0].max())
     unbounded = replace(ATTITUDE_PITCH, zmp_bound=False)
-
-    def pitch_acceleration(params: AttitudeParams, loads: tuple[float, float]) -> float:
-        controller = AttitudeController(params, ATTITUDE_ROLL)
-        controller.reset(coman_state(), info)
-        state = coman_state(time_s=0.005, zmp_m=np.array([toes, 0.0]), foot_loads_n=np.array(loads),
-                            torso_pitch_rad=info.standing_torso_pitch_rad + np.radians(10.0),
-                            torso_pitch_rate_rad_s=2.0)
-        return controller.step(state).torso_pitch_acceleration_rad_s2
-
     both, one = (150.0, 150.0), (280.0, 20.0)
-    assert pitch_acceleration(ATTITUDE_PITCH, both) >= -1e-9 > pitch_acceleration(unbounded, both)
-    assert pitch_acceleration(ATTITUDE_PITCH, one) == pitch_acceleration(unbounded, one) < -1.0
+    assert braking_at_the_toes(ATTITUDE_PITCH, loads=both) >= -1e-9 > braking_at_the_toes(unbounded, loads=both)
+    assert braking_at_the_toes(ATTITUDE_PITCH, loads=one) == braking_at_the_toes(unbounded, loads=one) < -1.0
 
 
 def test_at_an_edge_the_bound_eases_a_held_acceleration_toward_zero_in_its_release_time() -> None:
@@ -133,21 +124,11 @@ def test_i_and_nis_bound_holds_between_the_soles_centre_lines() -> None:
     half-width, 5 cm, from the spec) the bound holds and the trunk is not braked; at 7.5 cm the bound is lifted and
     the loop brakes as the unbounded one does."""
     info = coman_info()
-    toes = float(info.support_polygon_m[:, 0].max())
     assert 0.5 * (info.sole_y_m[1] - info.sole_y_m[0]) == 0.05
-
-    def pitch_acceleration(params: AttitudeParams, side_m: float) -> float:
-        controller = AttitudeController(params, ATTITUDE_ROLL)
-        controller.reset(coman_state(), info)
-        state = coman_state(time_s=0.005, zmp_m=np.array([toes, side_m]),
-                            torso_pitch_rad=info.standing_torso_pitch_rad + np.radians(10.0),
-                            torso_pitch_rate_rad_s=2.0)
-        return controller.step(state).torso_pitch_acceleration_rad_s2
-
     unbounded = replace(INTEGRATED_PITCH, zmp_bound=False)
     assert INTEGRATED_PITCH.side_release_m is None
-    assert pitch_acceleration(INTEGRATED_PITCH, 0.070) >= -1e-9 > pitch_acceleration(unbounded, 0.070)
-    assert pitch_acceleration(INTEGRATED_PITCH, 0.075) == pitch_acceleration(unbounded, 0.075) < -1.0
+    assert braking_at_the_toes(INTEGRATED_PITCH, 0.070) >= -1e-9 > braking_at_the_toes(unbounded, 0.070)
+    assert braking_at_the_toes(INTEGRATED_PITCH, 0.075) == braking_at_the_toes(unbounded, 0.075) < -1.0
 
 
 def test_a_release_time_that_is_not_positive_is_refused() -> None:

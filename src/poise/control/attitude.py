@@ -208,6 +208,15 @@ ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, z
 ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False, input_disturbance_hz=None)
 
 
+def side_release_distance_m(params: AttitudeParams, info: RobotInfo, k: int) -> float:
+    """Axis ``k``'s (0 pitch, 1 roll) side release (m): ``params.side_release_m``, or if None a sole's
+    half-extent across the axis (``sole_y_m`` for pitch, ``sole_x_m`` for roll): the outer soles' centre lines."""
+    if params.side_release_m is not None:
+        return params.side_release_m
+    low, high = info.sole_y_m if k == 0 else info.sole_x_m
+    return 0.5 * (high - low)
+
+
 class AttitudeAxis:
     """Robust EPSAC for one torso angle."""
 
@@ -281,6 +290,7 @@ class AttitudeController(Stabilizer):
         self.targets = (info.standing_torso_pitch_rad, info.standing_torso_roll_rad)
         self._lever_m = reaction_lever_m(info)
         self._single_support_n = SINGLE_SUPPORT_LOAD_FRACTION * info.mass_kg * GRAVITY_M_S2  # below it a foot is off
+        self._side_release_m = tuple(side_release_distance_m(axis.params, info, k) for k, axis in enumerate(self.axes))
 
     def _zmp_bounds(self, k: int, axis: AttitudeAxis, state: RobotState) -> tuple[float, float] | None:
         """Axis ``k``'s (0 pitch, 1 roll) acceleration bounds from the trunk's reaction, or None (no bound,
@@ -293,10 +303,7 @@ class AttitudeController(Stabilizer):
         x_min, y_min, x_max, y_max = self._standing_box()
         extent = ((x_min, x_max), (y_min, y_max))  # along x (pitch), along y (roll)
         (low, high), (side_low, side_high) = extent[k], extent[1 - k]
-        side, release = float(zmp_m[1 - k]), axis.params.side_release_m
-        if release is None:  # a sole's half-extent across the axis: the outer soles' centre lines
-            extent = self.info.sole_x_m if k == 1 else self.info.sole_y_m
-            release = 0.5 * (extent[1] - extent[0])
+        side, release = float(zmp_m[1 - k]), self._side_release_m[k]
         if not (side_low + release < side < side_high - release):  # at a side edge, or unmeasured
             return None
         return acceleration_bounds(float(zmp_m[k]), low, high, axis.mpc.u_last, self._lever_m,
