@@ -67,6 +67,35 @@ def test_a_reference_from_the_state_starts_without_the_last_inputs_feedthrough(c
     np.testing.assert_allclose(*references)
 
 
+
+def test_switching_where_the_reference_starts_is_a_controller_built_so_and_keeps_its_past(
+        cart_table: LinearModel) -> None:
+    """``set_reference_from_state``: a controller switched to s = 1 gives the inputs of one built with s = 1,
+    bit for bit; switched and switched back it gives those of one never switched (its inputs, model and
+    mismatch history are kept); a share outside [0, 1] is refused and changes nothing."""
+    def drive(mpc: Epsac, samples: range) -> list[float]:
+        return [mpc.step(0.01 * np.sin(0.1 * t) + 0.002, 0.0, state=(0.01 * np.sin(0.1 * t), 0.001 * t))
+                for t in samples]
+
+    def built(share: float) -> Epsac:
+        return Epsac(cart_table, n1=0, n2=100, nu=10, alpha=0.9, reference_from_state=share)
+
+    switched = built(0.0)
+    switched.set_reference_from_state(1.0)
+    assert switched.reference_from_state == 1.0
+    assert drive(switched, range(30)) == drive(built(1.0), range(30))
+    assert drive(built(0.0), range(30)) != drive(built(1.0), range(30))  # the two starts differ here
+
+    switched, never = built(0.0), built(0.0)
+    drive(switched, range(20))
+    expected = drive(never, range(30))[20:]
+    switched.set_reference_from_state(1.0)
+    switched.set_reference_from_state(0.0)
+    assert drive(switched, range(20, 30)) == expected
+    with pytest.raises(ValueError, match=r"reference_from_state must be in \[0, 1\]; got 1.5"):
+        switched.set_reference_from_state(1.5)
+    assert switched.reference_from_state == 0.0
+
 def cost(mpc: Epsac, moves: np.ndarray) -> float:
     """The cost the controller minimises, written out again."""
     last = mpc.last

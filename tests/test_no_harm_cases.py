@@ -155,22 +155,23 @@ def test_with_stiff_joints_a_push_the_standing_posture_survives_is_survived(cont
     assert not run(controller, duration_s=4.0, push=push, actuation="stiff").result.fell
 
 
-def test_a_reference_from_the_com_ends_the_stiff_rocking_the_shipped_loop_keeps_going() -> None:
-    """Stiff joints, 90 N for 0.1 s backward at the neck: with the shipped ZMP loop (EPSAC's reference from the
-    ZMP of the last acceleration, a 13.5 ms lag) the rigid body still rocks heel to toe from 3 s on (measured
-    ±1.8°); with the sagittal reference from the CoM (``reference_from_state`` 1) the CoM settles within 1.5 s
-    and the soles are still. The measured trade-off that keeps it unshipped is in ``ZmpParams.reference_from_state``."""
+def test_the_zmp_loop_ends_the_stiff_rocking_it_kept_going_and_settles_before_the_open_loop() -> None:
+    """Stiff joints, 90 N for 0.1 s backward at the neck: with EPSAC's sagittal reference from the ZMP of the last
+    acceleration throughout (a 13.5 ms lag; no ``rocking_window_s``) the rigid body still rocks heel to toe
+    from 3 s on (measured ±1.1°, the CoM settled in 2.93 s); starting it from the CoM while the measured ZMP
+    shows the feet rocking edge to edge (the shipped loop) the soles are still (1e-4°) and the CoM settles in
+    0.97 s, the open loop's in 2.75 s (its body still rocking ±0.55° at 3 s)."""
     push = {"peak_n": 90.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}
     scenario = build_scenario({"controller": "zmp", "duration_s": 4.0, "push": push, "actuation": "stiff"}, "test")
     swings = {}
-    for start in ("output", "state"):
-        share = {"output": 0.0, "state": 1.0}[start]
-        params = replace(ZMP_CONTROLLER, reference_from_state=(share, ZMP_CONTROLLER.reference_from_state[1]))
+    for name, params in (("shipped", ZMP_CONTROLLER), ("from the ZMP", replace(ZMP_CONTROLLER, rocking_window_s=(None, None)))):
         outcome = poise.run(scenario, ZmpController(params))
-        assert not outcome.result.fell, start
+        assert not outcome.result.fell, name
         log = outcome.result.log
         late = log["time_s"] >= 3.0
-        swings[start] = (np.degrees(np.ptp(log["support_tilt_est_rad"][late], axis=0)).max(),
-                         outcome.metrics["com_settling_time_s"])
-    assert swings["output"][0] > 1.0  # still rocking (the shipped loop)
-    assert swings["state"][0] < 0.05 and swings["state"][1] < 1.5
+        swings[name] = (np.degrees(np.ptp(log["support_tilt_est_rad"][late], axis=0)).max(),
+                        outcome.metrics["com_settling_time_s"])
+    open_loop = poise.run(scenario.model_copy(update={"controller": "open-loop"}))
+    assert swings["from the ZMP"][0] > 1.0  # still rocking
+    assert swings["shipped"][0] < 0.05
+    assert swings["shipped"][1] < 1.2 < open_loop.metrics["com_settling_time_s"]

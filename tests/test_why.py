@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
+import poise
+from poise.config import build_scenario
+from poise.control.zmp import ZMP_CONTROLLER, ZmpController
 from poise.experiments.why import ball_transfer, fall_story, late_rocking, rocking_share, why
 from sim_helpers import PAPER_PUSH, run
 
@@ -34,17 +38,21 @@ def test_the_ball_passes_between_its_momentum_and_twice_it() -> None:
 
 
 def test_late_rocking_tells_rocking_feet_from_still_ones() -> None:
-    """After the paper's push the stiff ZMP controller's feet rock heel to toe to the end of the run (its CoM never
-    settles); with series-elastic joints they are still long before the end."""
-    rocking = run("zmp", 4.0, actuation="stiff", push={**PAPER_PUSH, "body": "neck"})
+    """After the paper's push a stiff ZMP controller whose sagittal reference starts from the ZMP throughout
+    (no ``rocking_window_s``) rocks heel to toe to the end of the run (its CoM never settles); the shipped one's
+    feet, and those of series-elastic joints, are still long before the end."""
+    scenario = build_scenario({"controller": "zmp", "duration_s": 4.0, "actuation": "stiff",
+                               "push": {**PAPER_PUSH, "body": "neck"}}, "test")
+    rocking = poise.run(scenario, ZmpController(replace(ZMP_CONTROLLER, rocking_window_s=(None, None))))
     assert not rocking.result.fell
     pitch, hz = (float(x) for x in re.search(r"rocked ±([\d.]+)° in pitch .* at ([\d.]+) Hz",
                                             late_rocking(rocking)).groups())
     assert pitch >= 0.5 and 1.0 <= hz <= 6.0
     assert rocking.metrics["com_settling_time_s"] > 2.0
-    still = run("zmp", 4.0, push={**PAPER_PUSH, "body": "neck"})
-    assert "soles were still" in late_rocking(still)
-    assert still.metrics["com_settling_time_s"] < 2.0
+    for still in (run("zmp", 4.0, actuation="stiff", push={**PAPER_PUSH, "body": "neck"}),
+                  run("zmp", 4.0, push={**PAPER_PUSH, "body": "neck"})):
+        assert "soles were still" in late_rocking(still)
+        assert still.metrics["com_settling_time_s"] < 2.0
 
 
 def test_a_fall_the_landing_left_too_little_energy_for_names_the_joints_energy() -> None:

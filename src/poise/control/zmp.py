@@ -37,6 +37,7 @@ from numpy.typing import NDArray
 from poise.control.base import Stabilizer
 from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.plan import ReferencePlan
+from poise.control.rocking import EdgeRocking
 from poise.epsac import DisturbanceModel, Epsac, QpStatus, RobustVia
 from poise.models import cart_table_model
 
@@ -107,7 +108,14 @@ class ZmpParams:
             (70 → 60 N); on the G1, s = 0.5 settled later in none of 54 pushes (6 with
             s = 0), with no harm, but held 35 N sideways at the neck (40) and 50 N at
             the pelvis (60; the standing posture's 50). Hence (0, 0.5) here
-            (:data:`ZMP_CONTROLLER`).
+            (:data:`ZMP_CONTROLLER`), and s = 1 sagittally only while the feet rock
+            (``rocking_window_s``).
+        rocking_window_s: per axis (x, y), None or the window (s) of
+            :class:`~poise.control.rocking.EdgeRocking`: while the measured ZMP shows the
+            feet rocking edge to edge along the axis, EPSAC's reference there starts from
+            the CoM state (s = 1), and from ``reference_from_state`` again once they do
+            not. The rocking the lag above keeps going ends; a push held against one edge
+            keeps the loop it needs (measured: :data:`ZMP_CONTROLLER`).
     """
 
     n1: int = 0
@@ -125,6 +133,7 @@ class ZmpParams:
     max_com_lead_m: float = 0.02
     saturated_time_constant_s: float | None = None
     reference_from_state: tuple[float, float] = (0.0, 0.0)
+    rocking_window_s: tuple[float | None, float | None] = (None, None)
 
 
 class ZmpAxis:
@@ -140,6 +149,7 @@ class ZmpAxis:
                          disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts),
                          reference_from_state=params.reference_from_state[axis])
         self._zmp_bounds: tuple[float, float] | None = None  # the ZMP bounds the EPSAC loop holds
+        self.axis = axis
 
     def reset(self, acceleration: float = 0.0) -> None:
         """Start from rest with this last acceleration."""
@@ -157,6 +167,10 @@ class ZmpAxis:
             self.mpc.set_bounds(u_min=-limit, u_max=limit, y_min=zmp_min, y_max=zmp_max)
             self._zmp_bounds = (zmp_min, zmp_max)
         return self.mpc.step(zmp, target, state=(com, com_velocity))
+
+    def rocking(self, rocks: bool) -> None:
+        """Start the reference from the CoM state while the feet rock edge to edge, else from the set share."""
+        self.mpc.set_reference_from_state(1.0 if rocks else self.params.reference_from_state[self.axis])
 
     def model_zmp(self, com: float) -> float:
         """The cart-table's ZMP now, c − (z_c/g)·u(t−1) (m): the output with ``zmp_feedback = "model"``."""
@@ -179,8 +193,20 @@ class ZmpAxis:
 #: gyro spike (1 or 2 rad/s for 50 ms) 0.6 s after the paper's push, near the limit of what the
 #: feet hold, now topples it (with 0.25 s it stood both and fell at 3 rad/s; dcm, whose plan
 #: is the same, falls at all three, as do I and LQR at 2 rad/s).
+#:
+#: Sagittally EPSAC's reference starts from the CoM while the feet rock heel to toe (a 0.4 s
+#: window). Measured on the no-harm grids (2026-12-22, against the loop from the ZMP throughout):
+#: with stiff joints the rigid body's rocking ends (the paper's push: the CoM settles in 1.08 s,
+#: 3.44 s before, the feet still rocking ±1.1° at the end), and the ZMP controller's CoM settles
+#: more than 0.05 s after the open loop's in 8 of 39 pushes (20), I's and NI's in 5 (16 each),
+#: all pushes of 30–90 N the rigid posture takes in 0–0.53 s; no outcome changed, on stiff joints, on
+#: series-elastic ones (COMAN) or on the G1, whose runs did not change at all. Sideways too
+#: (window 0.4 s on y): the ZMP controller late in 4 of 39 stiff pushes, but I kept rocking
+#: heel to toe after 240 N on the neck's forward diagonals (settled 2.6–2.9 s, 1.11 s with the
+#: sagittal window alone), where the feet rock on a corner and the ZMP stays a centimetre inside
+#: the standing box's heel edge: not shipped.
 ZMP_CONTROLLER = ZmpParams(reference_time_constant_s=0.1, saturated_time_constant_s=0.5,
-                           reference_from_state=(0.0, 0.5))
+                           reference_from_state=(0.0, 0.5), rocking_window_s=(0.4, None))
 
 
 class ZmpController(Stabilizer):
@@ -204,6 +230,10 @@ class ZmpController(Stabilizer):
         self.com_plan = ReferencePlan(self.params.reference_time_constant_s, info.ts, self.params.max_com_lead_m,
                                       self.params.saturated_time_constant_s)
         self._measured_zmp = self.params.zmp_feedback == "measured"
+        windows = self.params.rocking_window_s
+        x_min, y_min, x_max, y_max = self._standing_box()
+        self._rocking = None if windows == (None, None) else EdgeRocking(
+            np.array([x_min, y_min]), np.array([x_max, y_max]), windows, info.ts)
         # The ZMP reference is where the robot stands, the CoM's ground projection
         # at rest (reference/epsac.md: "the support-polygon centre (or a ZMP reference)").
         # The centre of COMAN's feet is 3 cm ahead of the ankles: standing there cost
@@ -215,6 +245,9 @@ class ZmpController(Stabilizer):
         box = self.zmp_box(self.params.margin_m)
         measured = self._measured_zmp and bool(np.isfinite(state.zmp_m).all())
         acceleration = np.zeros(2)
+        if self._rocking is not None:
+            for axis, rocks in zip(self.axes, self._rocking.update(state.zmp_m)):
+                axis.rocking(bool(rocks))
         for k, axis in enumerate(self.axes):
             com, velocity = float(state.com_m[k]), float(state.com_velocity_m_s[k])
             zmp = float(state.zmp_m[k]) if measured else axis.model_zmp(com)

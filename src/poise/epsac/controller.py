@@ -48,21 +48,17 @@ cancels a lasting d̂ (u → −d̂), the integral action the realignment remove
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from poise.errors import quote
 
+from poise.epsac.design import RobustVia, design_of
 from poise.epsac.disturbance import DisturbanceModel
-from poise.epsac.gain import matched_weight
-from poise.epsac.linear_maps import EpsacStep, LinearMaps, linear_maps
+from poise.epsac.linear_maps import EpsacStep
 from poise.epsac.model import LinearModel
-from poise.epsac.predictor import Predictor, prediction_steps
 from poise.epsac.qp import HorizonQP, QpStatus
-from poise.epsac.robust import RobustG, robustify
 from poise.epsac.validation import (
     MAX_HORIZON,
     as_float_array,
@@ -81,10 +77,6 @@ FloatArray = NDArray[np.float64]
 #: pendulum's e^{ωTs} ≈ 1.02 over 100 samples grows by 1 or 7; a pole at 2
 #: reaches the limit at N2 = 40.
 MAX_GROWTH = 1e12
-
-#: How a robust strength acts (:class:`Epsac`'s ``robust_via``): the SVD extension, or the matched move penalty.
-RobustVia = Literal["svd", "penalty"]
-
 
 def _bound_vector(name: str, value: ArrayLike | None, size: int, default: float) -> FloatArray | float:
     """A bound given as None (no bound), a scalar, or one value per row (a scalar stays a float).
@@ -130,77 +122,6 @@ def _require_bounded_growth(plant: LinearModel, n2: int) -> None:
             f"n2 = {n2} samples, beyond {MAX_GROWTH:.0e} (the prediction would be ill-conditioned or overflow): "
             f"n2 must be in [1, {longest}] for this plant, or stabilise it first"
         )
-
-
-@dataclass(frozen=True, eq=False)
-class _Design:
-    """What an :class:`Epsac` derives from its plant and settings alone (shared, read-only arrays).
-
-    Attributes:
-        weight: λ, the move penalty the law uses (the matched one with ``robust_via="penalty"``).
-        predictor: the prediction rows and G.
-        robust_g: G_c of the SVD extension (G itself at strength 0).
-        hessian: GᵀG + λI of the G the law uses.
-        maps: the law as matrices on z (:func:`~poise.epsac.linear_maps.linear_maps`).
-    """
-
-    weight: float
-    predictor: Predictor
-    robust_g: RobustG
-    hessian: FloatArray
-    maps: LinearMaps
-
-
-#: Designs built in this process, by their inputs' values: a study builds the same controllers run after run.
-_DESIGNS: dict[tuple[object, ...], _Design] = {}
-
-
-def _design(plant: LinearModel, disturbance: DisturbanceModel, n1: int, n2: int, nu: int, alpha: float,
-            weight: float, strength: float, robust_via: RobustVia, match_error: ArrayLike | None,
-            reference_from_state: float = 0.0) -> _Design:
-    """The design of these (validated) settings: built once per process, then the same object.
-
-    The key holds every input's value (the arrays' bytes), so an equal
-    setting gets the arrays an own build would compute, bit for bit.
-
-    Raises:
-        ValueError: a prediction that overflows, a ``match_error`` of the wrong size or not finite, or moves
-            the outputs do not see (rank of G below ``nu`` with ``weight = 0``).
-    """
-    error = None
-    if robust_via == "penalty" and match_error is not None:
-        error = as_shape("match_error", match_error, (prediction_steps(n1, n2).size,))
-        require_finite("match_error", error)
-    key = (plant.a.tobytes(), plant.a.shape, plant.b.tobytes(), plant.c.tobytes(), disturbance.c.tobytes(),
-           disturbance.d.tobytes(), *(x.hex() for x in (plant.d, plant.ts, alpha, weight, strength)),  # −0.0 ≠ 0.0
-           n1, n2, nu, robust_via, None if error is None else error.tobytes(),
-           reference_from_state.hex())
-    design = _DESIGNS.get(key)
-    if design is not None:
-        return design
-    predictor = Predictor.build(plant, disturbance, n1, n2, nu)
-    if not all(np.isfinite(m).all() for m in (predictor.g, predictor.state_rows, predictor.held_input)):
-        raise ValueError(f"plant: its prediction over k = {n1}..{n2} overflows (inf/NaN entries in G): "
-                         f"rescale the plant (a, b, c, d) or lower n2")
-    if robust_via == "penalty":
-        weight = matched_weight(plant, n1, n2, nu, robust=strength, weight=weight, alpha=alpha, error=error)
-        strength = 0.0
-    robust_g = robustify(predictor.g, strength)
-    g_used = robust_g.g
-    if weight == 0.0 and np.linalg.matrix_rank(g_used) < nu:
-        raise ValueError(
-            f"nu = {nu} moves are not all seen by the predicted outputs k = {n1}..{n2} "
-            f"(G has rank {np.linalg.matrix_rank(g_used)}): lower nu, raise n2, or set weight > 0"
-        )
-    hessian = g_used.T @ g_used + weight * np.eye(nu)
-    gain = np.linalg.solve(hessian, g_used.T)  # (GᵀG + λI)⁻¹ Gᵀ
-    design = _Design(weight, predictor, robust_g, hessian,
-                     linear_maps(plant, disturbance, predictor, alpha, n2, gain, g_used, reference_from_state))
-    for array in (*vars(predictor).values(), *vars(robust_g).values(), hessian, *vars(design.maps).values()):
-        if isinstance(array, np.ndarray):
-            array.flags.writeable = False  # shared by every controller of this design
-    _DESIGNS[key] = design
-    return design
 
 
 class Epsac:
@@ -309,8 +230,10 @@ class Epsac:
         self.alpha = float(alpha)
         self.robust, self.robust_via = strength, robust_via
         self.reference_from_state = float(reference_from_state)
-        design = _design(plant, self.disturbance, n1, n2, nu, self.alpha, float(weight), strength, robust_via,
-                         match_error, self.reference_from_state)
+        # What the design is built from, but the reference's start (set_reference_from_state changes that).
+        self._design_inputs = (plant, self.disturbance, n1, n2, nu, self.alpha, float(weight), strength, robust_via,
+                               match_error)
+        design = design_of(*self._design_inputs, self.reference_from_state)
         self.weight, self.predictor, self.robust_g = design.weight, design.predictor, design.robust_g
         self._rows = self.predictor.steps.size
         self.set_bounds(u_min=u_min, u_max=u_max, y_min=y_min, y_max=y_max)
@@ -325,6 +248,23 @@ class Epsac:
         self._maps = design.maps
         self.last: EpsacStep | None = None
         self.reset()
+
+    def set_reference_from_state(self, share: float) -> None:
+        """Start the reference from this share s ∈ [0, 1] of the state's output from now on
+        (the constructor's ``reference_from_state``); the moves, the model and the history are kept.
+
+        The maps of each share are built once per process, so switching between
+        two shares every few samples costs a dictionary lookup.
+
+        Raises:
+            ValueError: a share outside [0, 1] or not a number (the controller is left unchanged).
+        """
+        if not (0.0 <= require_real("reference_from_state", share) <= 1.0):
+            raise ValueError(f"reference_from_state must be in [0, 1]; got {quote(share)}")
+        share = float(share)
+        if share != self.reference_from_state:
+            self._maps = design_of(*self._design_inputs, share).maps
+            self.reference_from_state = share
 
     def set_bounds(self, *, u_min: ArrayLike | None = None, u_max: ArrayLike | None = None,
                    y_min: ArrayLike | None = None, y_max: ArrayLike | None = None) -> None:
