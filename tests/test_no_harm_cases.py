@@ -164,7 +164,8 @@ def test_the_zmp_loop_ends_the_stiff_rocking_it_kept_going_and_settles_before_th
     push = {"peak_n": 90.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 180.0}
     scenario = build_scenario({"controller": "zmp", "duration_s": 4.0, "push": push, "actuation": "stiff"}, "test")
     swings = {}
-    for name, params in (("shipped", ZMP_CONTROLLER), ("from the ZMP", replace(ZMP_CONTROLLER, rocking_window_s=(None, None)))):
+    unswitched = replace(ZMP_CONTROLLER, rocking_window_s=(None, None))
+    for name, params in (("shipped", ZMP_CONTROLLER), ("from the ZMP", unswitched)):
         outcome = poise.run(scenario, ZmpController(params))
         assert not outcome.result.fell, name
         log = outcome.result.log

@@ -61,6 +61,11 @@ roll loop measured from the soles, 0.1 s stands that pelvis push (settled in
 2.25 s, the open loop 2.66 s), NI's 150 N forward-left at the neck with stiff
 joints too, and 90 N sideways at the neck settles in 0.42 s against the open
 loop's 0.75 s (1.00 s with 0.15 s; measured 2026-12-22 on the 2-vCPU machine).
+Measured, not shipped: their reference smoothed at α 0.8 (the no-harm grids: no
+CoM of theirs settles after the open loop's on COMAN, 1 and 4 of 104 with 0.9,
+and I holds 40 N at the neck, 35) turns I's trunk 4.0° under the paper's soft
+push (1.1°; the paper's 1.76°) and 31.7° under the G1's scaled pelvis push
+(30.8°; its range 28.6°): CHANGELOG.
 """
 
 from __future__ import annotations
