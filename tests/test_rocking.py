@@ -14,7 +14,7 @@ TS = 0.005
 
 def feed(detector: EdgeRocking, zmp_x: list[float]) -> list[bool]:
     """Whether x rocks at each sample of this ZMP x (y at the centre)."""
-    return [bool(detector.update(np.array([x, 0.0]))[0]) for x in zmp_x]
+    return [detector.update(np.array([x, 0.0]))[0] for x in zmp_x]
 
 
 def test_a_zmp_going_toe_to_heel_within_the_window_rocks_and_a_push_held_at_the_toes_does_not() -> None:
@@ -28,7 +28,7 @@ def test_a_zmp_going_toe_to_heel_within_the_window_rocks_and_a_push_held_at_the_
     # flat for longer than the window: the next edge is not rocking
     assert not any(feed(detector, [inside] * 90 + [heel] * 10))
     # y stays at the centre throughout: no sideways rocking
-    assert not detector.update(np.array([0.0, 0.0])).any()
+    assert not any(detector.update(np.array([0.0, 0.0])))
 
 
 def test_an_unmeasured_zmp_between_edges_rocks_only_if_an_edge_was_just_reached() -> None:

@@ -54,22 +54,31 @@ class EdgeRocking:
         for window in window_s:
             if window is not None and not (math.isfinite(window) and window > 0.0):
                 raise ValueError(f"rocking window must be None or a finite time > 0 s; got {window!r}")
-        self._low = np.asarray(low, dtype=float) + tolerance_m
-        self._high = np.asarray(high, dtype=float) - tolerance_m
-        self._window = np.array([0.0 if w is None else w / ts for w in window_s])  # samples; 0: never
+        self._low = [float(v) + tolerance_m for v in low]
+        self._high = [float(v) - tolerance_m for v in high]
+        self._window = [0.0 if w is None else w / ts for w in window_s]  # samples; 0: never
         self._sample = 0
-        self._last_low = np.full(2, -math.inf)  # the last sample at the low (heel, right) edge, per axis
-        self._last_high = np.full(2, -math.inf)
+        self._last_low = [-math.inf, -math.inf]  # the last sample at the low (heel, right) edge, per axis
+        self._last_high = [-math.inf, -math.inf]
 
-    def update(self, zmp_m: FloatArray) -> NDArray[np.bool_]:
-        """Take this sample's measured ZMP (x, y) in m (NaN: unmeasured); returns whether each axis rocks."""
+    def update(self, zmp_m: FloatArray) -> tuple[bool, bool]:
+        """Take this sample's measured ZMP (x, y) in m (NaN: unmeasured); returns whether each axis rocks.
+
+        Plain floats: on two numbers NumPy's per-call overhead was the whole cost (10.7 µs a sample
+        with arrays, measured; the ZMP loop's own step is about 40 µs an axis).
+        """
         self._sample += 1
-        zmp = np.asarray(zmp_m, dtype=float)
-        measured = np.isfinite(zmp)
-        at_low = ~(zmp > self._low)  # True for an unmeasured ZMP, as at_high
-        at_high = ~(zmp < self._high)
-        self._last_low[at_low & measured] = self._sample
-        self._last_high[at_high & measured] = self._sample
-        low_recently = self._sample - self._last_low < self._window
-        high_recently = self._sample - self._last_high < self._window
-        return (at_low & high_recently) | (at_high & low_recently)
+        sample = self._sample
+        rocks = []
+        for k, value in enumerate(zmp_m.tolist()):
+            measured = value == value  # False for NaN
+            at_low = not value > self._low[k]  # True for an unmeasured ZMP, as at_high
+            at_high = not value < self._high[k]
+            if measured and at_low:
+                self._last_low[k] = sample
+            if measured and at_high:
+                self._last_high[k] = sample
+            window = self._window[k]
+            rocks.append((at_low and sample - self._last_high[k] < window)
+                         or (at_high and sample - self._last_low[k] < window))
+        return rocks[0], rocks[1]

@@ -150,6 +150,7 @@ class ZmpAxis:
                          reference_from_state=params.reference_from_state[axis])
         self._zmp_bounds: tuple[float, float] | None = None  # the ZMP bounds the EPSAC loop holds
         self.axis = axis
+        self._rocks = False  # whether the reference starts from the CoM state because the feet rock
 
     def reset(self, acceleration: float = 0.0) -> None:
         """Start from rest with this last acceleration."""
@@ -170,7 +171,9 @@ class ZmpAxis:
 
     def rocking(self, rocks: bool) -> None:
         """Start the reference from the CoM state while the feet rock edge to edge, else from the set share."""
-        self.mpc.set_reference_from_state(1.0 if rocks else self.params.reference_from_state[self.axis])
+        if rocks != self._rocks:
+            self.mpc.set_reference_from_state(1.0 if rocks else self.params.reference_from_state[self.axis])
+            self._rocks = rocks
 
     def model_zmp(self, com: float) -> float:
         """The cart-table's ZMP now, c − (z_c/g)·u(t−1) (m): the output with ``zmp_feedback = "model"``."""
@@ -247,7 +250,7 @@ class ZmpController(Stabilizer):
         acceleration = np.zeros(2)
         if self._rocking is not None:
             for axis, rocks in zip(self.axes, self._rocking.update(state.zmp_m)):
-                axis.rocking(bool(rocks))
+                axis.rocking(rocks)
         for k, axis in enumerate(self.axes):
             com, velocity = float(state.com_m[k]), float(state.com_velocity_m_s[k])
             zmp = float(state.zmp_m[k]) if measured else axis.model_zmp(com)
