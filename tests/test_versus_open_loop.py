@@ -79,6 +79,13 @@ def test_analysis_counts_per_controller_push_and_factor_level_and_lists_the_harm
     assert (tmp_path / "v.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+
+def test_the_analysis_does_not_depend_on_the_order_the_runs_were_stored_in() -> None:
+    """A selective re-run stores its rows last: the report, its list of cases included, is the same."""
+    assert json.dumps(analyse(TABLE)) == json.dumps(analyse(TABLE[::-1]))
+    series = [case["series"] for case in analyse(TABLE[::-1])["cases"]]
+    assert series == sorted(series)
+
 def test_factors_switched_together_are_named_once() -> None:
     """Friction that changes with the mass (the same split of the runs) is reported as switched with it."""
     table = [r | {"mismatch_friction_scale": 2.0 if r["mismatch_mass_scale"] == 1.3 else 1.0} for r in TABLE]

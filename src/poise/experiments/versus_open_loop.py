@@ -22,6 +22,7 @@ push: rescue, stood, fell, harm).
 
 from __future__ import annotations
 
+import json
 import math
 import sqlite3
 from collections import defaultdict
@@ -229,11 +230,17 @@ def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
                     for s in series},
         "by_factor": {s: {f: {_level(v): tally(by_level[(s, f, _level(v))]) for v in levels[f]} for f in factors}
                       for s in series},
-        "cases": [{"series": series_label(c.row), "push": Push.of(c.row).label,
-                   "condition": {f: c.row.get(f) for f in factors}, "fell": c.fell,
-                   "open_loop_fell": c.open_loop_fell} for c in cases],
+        "cases": sorted(({"series": series_label(c.row), "push": Push.of(c.row).label,
+                          "condition": {f: c.row.get(f) for f in factors}, "fell": c.fell,
+                          "open_loop_fell": c.open_loop_fell} for c in cases), key=_case_order),
         "unmatched": unmatched,
     }
+
+
+def _case_order(case: Mapping[str, object]) -> str:
+    """A case's place in the report: by series, push and condition, not by the order the runs were stored in
+    (a re-run of some rows would otherwise reorder the whole list)."""
+    return json.dumps([case["series"], case["push"], case["condition"]], sort_keys=True)
 
 
 def _factor_name(column: str) -> str:
