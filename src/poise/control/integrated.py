@@ -65,7 +65,7 @@ Measured, not shipped: their reference smoothed at α 0.8 (the no-harm grids: no
 CoM of theirs settles after the open loop's on COMAN, 1 and 4 of 104 with 0.9,
 and I holds 40 N at the neck, 35) turns I's trunk 4.0° under the paper's soft
 push (1.1°; the paper's 1.76°) and 31.7° under the G1's scaled pelvis push
-(30.8°; its range 28.6°): CHANGELOG.
+(31.2°; its range 28.6°, the test allows 3° past it): CHANGELOG.
 """
 
 from __future__ import annotations
