@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 
 from poise.control.controller import Controller
 from poise.control.plan import ReferencePlan
+from poise.control.rocking import EDGE_TOLERANCE_M
 from poise.physics import capture_point, pendulum_rate
 from poise.types import BodyReference, RobotInfo, RobotState
 
@@ -108,7 +109,7 @@ class Stabilizer(Controller[BodyReference]):
         position, velocity = plan.step(state.com_m[:2], state.com_velocity_m_s[:2], acceleration, saturated)
         return position - state.com_m[:2], velocity
 
-    def ankles_saturated(self, state: RobotState, zmp_tolerance_m: float = 0.005,
+    def ankles_saturated(self, state: RobotState, zmp_tolerance_m: float = EDGE_TOLERANCE_M,
                          capture_tolerance_m: float = 0.01) -> bool:
         """Whether the ankles can no longer hold the robot: the measured ZMP at the feet's edge (within
         ``zmp_tolerance_m`` of the standing polygon's box, or unmeasured) and the capture point

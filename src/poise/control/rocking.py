@@ -17,14 +17,15 @@ seed's Fig. 4 keeps the ZMP at the toes for a second) is not rocking.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
 
-#: How near an edge of the standing box the measured ZMP is at that edge (m); the
-#: same tolerance as :meth:`~poise.control.base.Stabilizer.ankles_saturated`'s.
+#: How near an edge of the standing box the measured ZMP is at that edge (m), here and in
+#: :meth:`~poise.control.base.Stabilizer.ankles_saturated`.
 EDGE_TOLERANCE_M = 0.005
 
 
@@ -49,7 +50,8 @@ class EdgeRocking:
         ValueError: a window that is neither None nor a finite time > 0 s.
     """
 
-    def __init__(self, low: FloatArray, high: FloatArray, window_s: tuple[float | None, float | None], ts: float,
+    def __init__(self, low: Sequence[float], high: Sequence[float], window_s: tuple[float | None, float | None],
+                 ts: float,
                  tolerance_m: float = EDGE_TOLERANCE_M) -> None:
         for window in window_s:
             if window is not None and not (math.isfinite(window) and window > 0.0):

@@ -150,7 +150,6 @@ class ZmpAxis:
                          reference_from_state=params.reference_from_state[axis])
         self._zmp_bounds: tuple[float, float] | None = None  # the ZMP bounds the EPSAC loop holds
         self.axis = axis
-        self._rocks = False  # whether the reference starts from the CoM state because the feet rock
 
     def reset(self, acceleration: float = 0.0) -> None:
         """Start from rest with this last acceleration."""
@@ -171,9 +170,9 @@ class ZmpAxis:
 
     def rocking(self, rocks: bool) -> None:
         """Start the reference from the CoM state while the feet rock edge to edge, else from the set share."""
-        if rocks != self._rocks:
-            self.mpc.set_reference_from_state(1.0 if rocks else self.params.reference_from_state[self.axis])
-            self._rocks = rocks
+        share = 1.0 if rocks else self.params.reference_from_state[self.axis]
+        if share != self.mpc.reference_from_state:  # most samples: no switch, and no check of the share
+            self.mpc.set_reference_from_state(share)
 
     def model_zmp(self, com: float) -> float:
         """The cart-table's ZMP now, c − (z_c/g)·u(t−1) (m): the output with ``zmp_feedback = "model"``."""
@@ -235,8 +234,8 @@ class ZmpController(Stabilizer):
         self._measured_zmp = self.params.zmp_feedback == "measured"
         windows = self.params.rocking_window_s
         x_min, y_min, x_max, y_max = self._standing_box()
-        self._rocking = None if windows == (None, None) else EdgeRocking(
-            np.array([x_min, y_min]), np.array([x_max, y_max]), windows, info.ts)
+        self._rocking = None if windows == (None, None) else EdgeRocking((x_min, y_min), (x_max, y_max), windows,
+                                                                         info.ts)
         # The ZMP reference is where the robot stands, the CoM's ground projection
         # at rest (reference/epsac.md: "the support-polygon centre (or a ZMP reference)").
         # The centre of COMAN's feet is 3 cm ahead of the ankles: standing there cost

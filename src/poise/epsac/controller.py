@@ -107,6 +107,13 @@ def _check_order(low_name: str, low: FloatArray, high: FloatArray) -> None:
         raise ValueError(f"{low_name} must be <= its upper bound at every step; got {low} > {high}")
 
 
+def _require_share(share: float) -> float:
+    """``reference_from_state`` as a float in [0, 1], or a ValueError naming it."""
+    if not (0.0 <= require_real("reference_from_state", share) <= 1.0):
+        raise ValueError(f"reference_from_state must be in [0, 1]; got {quote(share)}")
+    return float(share)
+
+
 def _require_bounded_growth(plant: LinearModel, n2: int) -> None:
     """Refuse a plant whose free response grows by more than :data:`MAX_GROWTH` over N2 samples.
 
@@ -212,8 +219,7 @@ class Epsac:
             raise ValueError(f"robust must be a bool or a strength in [0, 1]; got {quote(robust)}")
         if robust_via not in ("svd", "penalty"):
             raise ValueError(f"robust_via must be 'svd' or 'penalty'; got {quote(robust_via)}")
-        if not (0.0 <= require_real("reference_from_state", reference_from_state) <= 1.0):
-            raise ValueError(f"reference_from_state must be in [0, 1]; got {quote(reference_from_state)}")
+        _require_share(reference_from_state)
         if input_disturbance_hz is not None and not (
             math.isfinite(require_real("input_disturbance_hz", input_disturbance_hz)) and input_disturbance_hz > 0
         ):
@@ -259,9 +265,7 @@ class Epsac:
         Raises:
             ValueError: a share outside [0, 1] or not a number (the controller is left unchanged).
         """
-        if not (0.0 <= require_real("reference_from_state", share) <= 1.0):
-            raise ValueError(f"reference_from_state must be in [0, 1]; got {quote(share)}")
-        share = float(share)
+        share = _require_share(share)
         if share != self.reference_from_state:
             self._maps = design_of(*self._design_inputs, share).maps
             self.reference_from_state = share
