@@ -172,3 +172,17 @@ def test_the_roll_loop_without_its_integral_action_settles_a_sideways_push_soone
     assert ATTITUDE_ROLL.input_disturbance_hz is None
     assert not shipped.result.fell and not integral.result.fell
     assert shipped.metrics["com_settling_time_s"] < integral.metrics["com_settling_time_s"] - 0.15
+
+
+def test_the_estimate_is_held_while_the_torso_is_held_at_its_limit() -> None:
+    """A plan past ±max_angle_rad is held at the limit, and the next step keeps d̂: the trunk's unexplained motion
+    there is the clamp's (an anti-windup); the same motion away from the limit is learned."""
+    ts, limit = 0.005, ATTITUDE_PITCH.max_angle_rad
+    estimates = []
+    for planned in (limit + 0.1, limit - 0.1):
+        axis = AttitudeAxis(ATTITUDE_PITCH, ts)
+        axis.acceleration(0.3, 0.0, 0.0)
+        assert axis.held_within_limit(planned, 0.3, 0.0) == min(planned, limit)
+        axis.acceleration(0.3, 0.5, 0.0)  # a rate the applied acceleration does not explain
+        estimates.append(axis.mpc.input_disturbance)
+    assert estimates[0] == 0.0 < abs(estimates[1])

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from qpsolvers import solve_qp
@@ -310,6 +312,34 @@ def test_input_disturbance_gives_integral_action_under_realignment(double_integr
             assert mpc.input_disturbance == pytest.approx(force, rel=1e-6)
             assert mpc.last.u == pytest.approx(-force, rel=1e-6)
     assert offsets[2.0] < 1e-9 < 1e-5 < offsets[None]
+
+
+def test_a_released_estimate_forgets_an_ended_force_at_its_own_rate(double_integrator: LinearModel) -> None:
+    """A force held 1 s then gone: learned at f_d either way (the same bits), then forgotten as (1 − g_r)^k
+    with the release and (1 − g_d)^k without; the release's loop comes back to its set point sooner (half the
+    position error summed after the force ends, or less)."""
+    ts, learn_hz, release_hz = double_integrator.ts, 0.5, 2.0
+    estimates, positions = {}, {}
+    for release in (None, release_hz):
+        mpc = Epsac(double_integrator, n1=1, n2=20, nu=3, alpha=0.9, input_disturbance_hz=learn_hz,
+                    input_disturbance_release_hz=release)
+        x, d_hat, path = np.zeros(2), [], []
+        for k in range(400):
+            force = 1.0 if k < 200 else 0.0
+            u = mpc.step(float(x[0]), 0.0, state=x)
+            d_hat.append(mpc.input_disturbance)
+            x = double_integrator.a @ x + double_integrator.b * (u + force)
+            path.append(float(x[0]))
+        estimates[release], positions[release] = np.array(d_hat), np.array(path)
+    np.testing.assert_array_equal(estimates[None][:201], estimates[release_hz][:201])
+    held = estimates[None][200]
+    assert 0.9 < held < 1.0
+    k = np.arange(1, 100)
+    for release, hz in ((None, learn_hz), (release_hz, release_hz)):
+        keep = math.exp(-2.0 * math.pi * hz * ts)
+        np.testing.assert_allclose(estimates[release][201:300], held * keep ** k, rtol=1e-6)
+    after = {release: float(np.abs(path[200:]).sum()) for release, path in positions.items()}
+    assert after[release_hz] < 0.5 * after[None]
 
 
 def test_input_disturbance_predicts_the_state_path_only(cart_table: LinearModel) -> None:

@@ -135,3 +135,16 @@ def test_a_match_error_of_the_wrong_shape_is_named(stable: LinearModel) -> None:
         Epsac(stable, robust=0.5, robust_via="penalty", match_error=[1.0, 2.0])
     with pytest.raises(ValueError, match=r"^match_error must be finite"):
         Epsac(stable, robust=0.5, robust_via="penalty", match_error=[math.nan] * 20)
+
+
+@pytest.mark.parametrize("value", [0.0, -1.0, math.nan, math.inf, "2"])
+def test_a_release_rate_that_is_no_frequency_is_named(stable: LinearModel, value: object) -> None:
+    """input_disturbance_release_hz takes a finite frequency > 0 Hz; anything else is a ValueError naming it."""
+    with pytest.raises(ValueError, match="input_disturbance_release_hz"):
+        Epsac(stable, input_disturbance_hz=0.5, input_disturbance_release_hz=value)  # type: ignore[arg-type]
+
+
+def test_a_release_without_an_estimate_to_release_is_refused(stable: LinearModel) -> None:
+    """A release rate with no input-disturbance estimate would do nothing: refused, naming both parameters."""
+    with pytest.raises(ValueError, match="input_disturbance_release_hz needs input_disturbance_hz"):
+        Epsac(stable, input_disturbance_release_hz=1.0)

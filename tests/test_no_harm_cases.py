@@ -15,6 +15,7 @@ from sim_helpers import run
 
 import poise
 from poise.config import build_scenario
+from poise.control.attitude import ATTITUDE_PITCH, AttitudeController
 from poise.control.zmp import ZMP_CONTROLLER, ZmpController
 from poise.experiments.no_harm import SETTLING_TOLERANCE_S
 from poise.robot.robot_data import RobotDataMissing, example_robot_data_dir
@@ -59,16 +60,30 @@ def test_a_push_the_standing_posture_survives_is_survived(controller: str, push:
     assert not run(controller, duration_s=duration, push=push).result.fell
 
 
-def test_the_g1s_attitude_controller_stands_a_sideways_pelvis_push_the_standing_posture_stands() -> None:
-    """The G1 pushed 350 N for 0.1 s to the left at the pelvis (94 % of the feet-flat bound): the open loop and
-    the attitude controller stay up (its trunk, straightened against the rock, once threw it over)."""
+@pytest.mark.parametrize("push", [
+    # 94 % of the feet-flat bound: its trunk, straightened against the rock, once threw it over
+    {"peak_n": 350.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 90.0},
+    # 92 %: its trunk hangs past its 28.65° limit for a second; with the pitch loop's estimate learning there,
+    # and released as shipped, it fell
+    {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0},
+], ids=["350N-left", "200N-backward"])
+def test_the_g1s_attitude_controller_stands_pelvis_pushes_the_standing_posture_stands(push: dict) -> None:
+    """The G1 pushed for 0.1 s at the pelvis near the feet-flat bound: the open loop and the attitude controller
+    stay up."""
     try:
         example_robot_data_dir("g1_description")
     except RobotDataMissing:
         pytest.skip("example-robot-data not installed: pip install 'poise[robots]'")
-    push = {"peak_n": 350.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 90.0}
     for controller in ("open-loop", "attitude"):
-        assert not run(controller, duration_s=3.0, robot="g1", push=push).result.fell, controller
+        assert not run(controller, duration_s=3.5, robot="g1", push=push).result.fell, controller
+
+
+def test_the_attitude_controller_stands_a_stiff_neck_push_the_standing_posture_stands() -> None:
+    """Stiff joints, 150 N for 0.1 s forward-left at the neck (59 % of the feet-flat bound): the open loop and the
+    attitude controller stay up (it fell here while its pitch loop forgot the push as slowly as it learns one)."""
+    push = {"peak_n": 150.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 45.0}
+    for controller in ("open-loop", "attitude"):
+        assert not run(controller, duration_s=3.5, actuation="stiff", push=push).result.fell, controller
 
 
 def test_the_g1s_trunk_does_not_roll_it_over_where_it_stands() -> None:
@@ -113,6 +128,21 @@ def test_the_attitude_controller_settles_forward_no_slower_than_standing_still(p
     ours, theirs = (run(c, duration_s=4.0, push=push) for c in ("attitude", "open-loop"))
     assert not ours.result.fell and not theirs.result.fell
     assert ours.metrics["com_settling_time_s"] <= theirs.metrics["com_settling_time_s"] + SETTLING_TOLERANCE_S
+
+
+def test_the_attitude_controller_forgets_an_ended_push_and_settles_before_standing_still() -> None:
+    """60 N for 0.1 s forward at the neck: the pitch loop's estimate released at 1 Hz (shipped) settles the CoM no
+    later than the open loop; forgetting the push at the 0.5 Hz it learns one, the trunk overshot upright and
+    the CoM settled after it (measured 0.59, 1.51 and 1.15 s with the push at 1.5 s)."""
+    push = {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}
+    shipped, theirs = (run(c, duration_s=4.0, push=push) for c in ("attitude", "open-loop"))
+    scenario = build_scenario({"robot": "coman", "controller": "attitude", "duration_s": 4.0, "push": push}, "test")
+    symmetric = poise.run(scenario, AttitudeController(replace(ATTITUDE_PITCH, input_disturbance_release_hz=None)))
+    assert ATTITUDE_PITCH.input_disturbance_release_hz is not None
+    assert not (shipped.result.fell or theirs.result.fell or symmetric.result.fell)
+    standing_still = theirs.metrics["com_settling_time_s"]
+    assert shipped.metrics["com_settling_time_s"] <= standing_still + SETTLING_TOLERANCE_S
+    assert symmetric.metrics["com_settling_time_s"] > standing_still + SETTLING_TOLERANCE_S
 
 
 @pytest.mark.parametrize("push", [{"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0},

@@ -82,6 +82,11 @@ class AttitudeParams:
             pelvis (33° in 1.5 s, a fall where the standing posture stands);
             at 1 Hz it learned a short push's onset too and lost 11 % of the
             impulse capacity there.
+        input_disturbance_release_hz: cut-off of the estimate's steps toward
+            zero (:mod:`poise.epsac.controller`): a push that has ended is
+            forgotten at this rate while a lasting one is still learned at
+            ``input_disturbance_hz``; None: that rate both ways (see
+            :data:`ATTITUDE_PITCH`).
         reference_time_constant_s: τ of the torso's reference plan (0: from the
             measured state, the seed's rule).
         max_lead_rad: the plan's anti-windup bound (rad).
@@ -127,6 +132,7 @@ class AttitudeParams:
     max_acceleration_rad_s2: float = 20.0
     max_angle_rad: float = 0.5
     input_disturbance_hz: float | None = 0.5
+    input_disturbance_release_hz: float | None = None
     reference_time_constant_s: float = 0.0
     max_lead_rad: float = math.inf
     from_soles: bool = False
@@ -199,12 +205,23 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: COMAN, without it in 43 (60 N sideways at the neck: 0.78 s against 1.06 s; the standing posture
 #: 0.47 s), with no new harm on COMAN, the G1 or stiff joints (2026-12-22, the 2-vCPU machine). The
 #: pitch loop keeps its own: without it 20 of 103 settle later, but the robot falls under 450 N
-#: forward-right at the pelvis, which the standing posture stands. Its 0.5 Hz is what leaves the trunk's
-#: slow tail (60 N for 0.1 s forward at the neck: the trunk overshoots upright to −1.4° and returns over a
-#: second; the CoM settles in 1.51 s, the standing posture's in 1.16): at 1 Hz 24 of 102 settle later
-#: (1.14 s there), but it falls under 255 N on the torso's forward diagonals, which the standing posture
-#: stands; at 0.25 Hz 1.88 s there (measured 2026-12-22, the 2-vCPU machine; not shipped).
-ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, zmp_bound=True)
+#: forward-right at the pelvis, which the standing posture stands. Learned and forgotten at 0.5 Hz it
+#: left the trunk's slow tail: 60 N for 0.1 s forward at the neck puts d̂ at 3.5 rad/s² (the push's torque
+#: on the trunk, d_raw 21 rad/s² at its peak, nothing after it), and d̂ then decays with 0.32 s while the
+#: loop cancels a push that has ended: the trunk overshoots upright to −1.4° and returns over a second (the
+#: CoM settles in 1.51 s, the standing posture's in 1.16; with 1 Hz both ways 24 of 102 settled later, but
+#: it fell under 255 N on the torso's forward diagonals, 0.25 Hz 1.88 s there). Shipped: learned at 0.5 Hz,
+#: released at 1 Hz (``input_disturbance_release_hz``; a held push, 30 N at the neck, is still learned to
+#: its 10.3 rad/s²): there 0.59 s. Lab grids (open loop and this loop, 2026-12-25, the 2-vCPU machine):
+#: COMAN's no-harm pushes settle later than the standing posture's in 16 of 104 (45 before), with no harm;
+#: with stiff joints the one harm (150 N forward-left at the neck) stands, 9 of 39 later; the G1 no harm,
+#: 2 of 54 later, once the estimate is held while the torso is at its angle limit
+#: (:meth:`AttitudeAxis.held_within_limit`; released without that hold it fell under 200 N backward at the
+#: G1's pelvis). The rate is where the grids' marginal cases fall either way: released at 0.75 Hz or 2 Hz the
+#: stiff harm stays, at 1.5 Hz the G1 falls under 200 N backward at the pelvis (16–17 of COMAN's 104 settle
+#: later at every one). With stiff joints, under the paper's push, it still falls at every rate tried.
+ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, zmp_bound=True,
+                         input_disturbance_release_hz=1.0)
 ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False, input_disturbance_hz=None)
 
 
@@ -228,6 +245,7 @@ class AttitudeAxis:
             raise ValueError(f"edge_release_time_s must be > 0 s, or None (held); got {release_s!r}")
         self.edge_relax = 0.0 if release_s is None else min(ts / release_s, 1.0)  # per period, at a ZMP edge
         self.plan = ReferencePlan(params.reference_time_constant_s, ts, params.max_lead_rad)
+        self.at_limit = False  # the torso held at its angle limit last period (held_within_limit)
         free_body = params.return_time_s is not None
         self._ahead_s = np.arange(1, params.n2 + 1) * ts  # s of r(t+s), s = Ts … N2·Ts
         unit_error = None  # the first-order reference's: 1 − α^k (poise.epsac.gain)
@@ -238,12 +256,14 @@ class AttitudeAxis:
                          alpha=0.0 if free_body else params.alpha, robust=params.robust,
                          robust_via=params.robust_via, match_error=unit_error, weight=params.weight,
                          u_min=-limit, u_max=limit, disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts),
-                         input_disturbance_hz=params.input_disturbance_hz)
+                         input_disturbance_hz=params.input_disturbance_hz,
+                         input_disturbance_release_hz=params.input_disturbance_release_hz)
 
     def acceleration(self, angle: float, rate: float, target: float,
                      bounds: tuple[float, float] | None = None) -> float:
         """The angular acceleration to apply now (rad/s²), within ``bounds`` (low, high) if given
-        (intersected with the loop's own ±``max_acceleration_rad_s2``)."""
+        (intersected with the loop's own ±``max_acceleration_rad_s2``). While the torso was held at its
+        angle limit (:meth:`held_within_limit`) the input-disturbance estimate is held too."""
         u_min = u_max = None
         if bounds is not None:
             limit = self.params.max_acceleration_rad_s2
@@ -252,11 +272,26 @@ class AttitudeAxis:
                 u_min = u_max = min(max(self.mpc.u_last, -limit), limit)
         tau = self.params.return_time_s
         if tau is None:
-            return self.mpc.step(angle, target, state=(angle, rate), u_min=u_min, u_max=u_max)
-        s = self._ahead_s
-        decay = np.exp(-s / tau)
-        setpoint = target + ((angle - target) * (1.0 + s / tau) + rate * s) * decay
-        return self.mpc.step(angle, setpoint, state=(angle, rate), u_min=u_min, u_max=u_max)
+            setpoint: float | FloatArray = target
+        else:
+            s = self._ahead_s
+            setpoint = target + ((angle - target) * (1.0 + s / tau) + rate * s) * np.exp(-s / tau)
+        return self.mpc.step(angle, setpoint, state=(angle, rate), u_min=u_min, u_max=u_max,
+                             hold_disturbance=self.at_limit)
+
+    def held_within_limit(self, planned: float, measured: float, target: float) -> float:
+        """The planned torso angle (rad) held within ±``max_angle_rad`` of ``target``; notes whether the
+        plan or the ``measured`` angle was at or past that limit (``at_limit``, for the next period).
+
+        There the accelerations EPSAC made are not the ones the torso follows, and the difference is
+        not a disturbance: learned as one, it winds up (measured on the Unitree G1, 200 N for 0.1 s
+        backward at the pelvis: the trunk hung past its limit for a second, d̂ swung ±10 rad/s² with
+        the servos' ringing, and with the estimate's release (:data:`ATTITUDE_PITCH`) it fell).
+        """
+        limit = self.params.max_angle_rad
+        held = min(max(planned, target - limit), target + limit)
+        self.at_limit = held != planned or abs(measured - target) > limit
+        return held
 
     @property
     def infeasible(self) -> bool:
@@ -326,8 +361,7 @@ class AttitudeController(Stabilizer):
             # The plan moves the torso relative to the feet, as the IK realises it: realigned to the world
             # angle, a sole's tilt (a foot rocking on its edge) would be added to the hips every period.
             position, velocity = axis.plan.step([on_feet], [on_feet_rate], [a])
-            limit = axis.params.max_angle_rad
-            angle[k] = min(max(float(position[0]), target - limit), target + limit)
+            angle[k] = axis.held_within_limit(float(position[0]), on_feet, target)
             rate[k], acceleration[k] = float(velocity[0]), a
         return angle, rate, acceleration
 

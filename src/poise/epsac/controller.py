@@ -43,6 +43,11 @@ not explain,
 and predicts it held over the horizon, acting on the state like the input
 but not through the feedthrough: Ȳ gains (g_k − D)·d̂. The optimum then
 cancels a lasting d̂ (u → −d̂), the integral action the realignment removed.
+With ``input_disturbance_release_hz`` f_r as well, a step that takes d̂
+toward zero, (d_raw − d̂)·d̂ < 0, uses a = e^{−2π f_r T_s} instead: a
+disturbance that has ended (a short push) is forgotten at f_r while a new
+one is learned at f_d, so the loop does not go on cancelling a force that
+is no longer there.
 """
 
 from __future__ import annotations
@@ -114,6 +119,17 @@ def _require_share(share: float) -> float:
     return float(share)
 
 
+def _require_frequency(name: str, hz: float) -> None:
+    """Refuse a cut-off that is not a finite frequency > 0 Hz, naming it."""
+    if not (math.isfinite(require_real(name, hz)) and hz > 0):
+        raise ValueError(f"{name} must be None or a finite frequency > 0 Hz; got {quote(hz)}")
+
+
+def _lowpass_gain(hz: float, ts: float) -> float:
+    """1 − a, a = e^{−2π f T_s}: the share of a new sample a first-order low-pass at f (Hz) takes each period."""
+    return 1.0 - math.exp(-2.0 * math.pi * hz * ts)
+
+
 def _require_bounded_growth(plant: LinearModel, n2: int) -> None:
     """Refuse a plant whose free response grows by more than :data:`MAX_GROWTH` over N2 samples.
 
@@ -175,6 +191,9 @@ class Epsac:
         input_disturbance_hz: cut-off (Hz) of the input-disturbance estimate d̂
             made from the realigned states (see the module docstring); None for
             none. It needs ``state=`` at every step.
+        input_disturbance_release_hz: cut-off (Hz) of the steps that take d̂
+            toward zero (see the module docstring); None: ``input_disturbance_hz``
+            both ways. Needs ``input_disturbance_hz``.
 
     Raises:
         ValueError: naming the parameter and its accepted range, for a value
@@ -202,6 +221,7 @@ class Epsac:
         y_max: ArrayLike | None = None,
         input_disturbance_hz: float | None = None,
         reference_from_state: float = 0.0,
+        input_disturbance_release_hz: float | None = None,
     ) -> None:
         if not isinstance(plant, LinearModel):
             raise ValueError(f"plant must be a LinearModel; got {quote(plant)}")
@@ -220,16 +240,21 @@ class Epsac:
         if robust_via not in ("svd", "penalty"):
             raise ValueError(f"robust_via must be 'svd' or 'penalty'; got {quote(robust_via)}")
         _require_share(reference_from_state)
-        if input_disturbance_hz is not None and not (
-            math.isfinite(require_real("input_disturbance_hz", input_disturbance_hz)) and input_disturbance_hz > 0
-        ):
-            raise ValueError("input_disturbance_hz must be None or a finite frequency > 0 Hz;"
-                             f" got {quote(input_disturbance_hz)}")
+        if input_disturbance_hz is not None:
+            _require_frequency("input_disturbance_hz", input_disturbance_hz)
+        if input_disturbance_release_hz is not None:
+            if input_disturbance_hz is None:
+                raise ValueError("input_disturbance_release_hz needs input_disturbance_hz (an estimate to release);"
+                                 f" got {quote(input_disturbance_release_hz)} with input_disturbance_hz None")
+            _require_frequency("input_disturbance_release_hz", input_disturbance_release_hz)
         _require_bounded_growth(plant, n2)
         self.plant = plant
         self.n1, self.n2, self.nu = n1, n2, nu
         self.input_disturbance_hz = input_disturbance_hz
-        self._d_gain = 0.0 if input_disturbance_hz is None else 1.0 - math.exp(-2.0 * math.pi * input_disturbance_hz * plant.ts)
+        self.input_disturbance_release_hz = input_disturbance_release_hz
+        self._d_gain = 0.0 if input_disturbance_hz is None else _lowpass_gain(input_disturbance_hz, plant.ts)
+        self._d_release_gain = (self._d_gain if input_disturbance_release_hz is None
+                                else _lowpass_gain(input_disturbance_release_hz, plant.ts))
         b = plant.b
         self._b_pinv = b / float(b @ b) if float(b @ b) > 0.0 else np.zeros_like(b)
         self.disturbance = disturbance if disturbance is not None else DisturbanceModel.integrator()
@@ -352,6 +377,7 @@ class Epsac:
         u_max: ArrayLike | None = None,
         y_min: ArrayLike | None = None,
         y_max: ArrayLike | None = None,
+        hold_disturbance: bool = False,
     ) -> float:
         """One sample: the input to apply now.
 
@@ -360,6 +386,9 @@ class Epsac:
             setpoint: w, a scalar or the trajectory w(t+1) … w(t+N2).
             state: the measured plant state; if given, the model is realigned to it.
             u_min, u_max, y_min, y_max: bounds for this sample only (default: the constructor's).
+            hold_disturbance: keep the input-disturbance estimate d̂ as it is this sample: the
+                last input did not act as the model has it (the caller clamped what it made of
+                it), so the state's change says nothing of a disturbance (an anti-windup).
 
         Raises:
             ValueError: naming the argument: a NaN, infinite or non-numeric
@@ -393,12 +422,12 @@ class Epsac:
             if not all(map(math.isfinite, x.tolist())):
                 raise ValueError(f"state must be finite (no NaN or inf); got {quote(x)}")
         d_hat = self._d_hat
-        if self._d_gain > 0.0 and state is not None:
+        if self._d_gain > 0.0 and state is not None and not hold_disturbance:
             previous = self._x_measured
             if previous is not None:
                 plant = self.plant
-                raw = float(self._b_pinv.dot(x - plant.a.dot(previous) - plant.b * self._u))
-                d_hat += self._d_gain * (raw - d_hat)
+                change = float(self._b_pinv.dot(x - plant.a.dot(previous) - plant.b * self._u)) - d_hat
+                d_hat += (self._d_release_gain if change * d_hat < 0.0 else self._d_gain) * change
         bounded, lower, upper = self._bounded, self._lower, self._upper
         if u_min is not None or u_max is not None or y_min is not None or y_max is not None:
             lower, upper, bounded = self._lower_now, self._upper_now, True
