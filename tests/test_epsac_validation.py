@@ -90,6 +90,7 @@ def test_wrong_types_in_the_constructor_name_the_parameter(stable: LinearModel, 
     ("setpoint", lambda m: m.step(0.0, None)), ("setpoint", lambda m: m.step(0.0, "1")),
     ("state", lambda m: m.step(0.0, 1.0, state=[0.0, 0.0])), ("state", lambda m: m.step(0.0, 1.0, state="x")),
     ("y_max", lambda m: m.step(0.0, 1.0, y_max="x")), ("u", lambda m: m.reset("0")),
+    ("hold_disturbance", lambda m: m.step(0.0, 1.0, hold_disturbance="yes")),
 ])
 def test_wrong_types_in_step_name_the_argument(stable: LinearModel, name: str, call: object) -> None:
     """Per-call arguments of the wrong type or shape are a ValueError naming the argument."""

@@ -398,6 +398,8 @@ class Epsac:
         """
         if not math.isfinite(require_real("y_measured", y_measured)):
             raise ValueError(f"y_measured must be finite; got {quote(y_measured)}")
+        if type(hold_disturbance) is not bool:
+            raise ValueError(f"hold_disturbance must be True or False; got {quote(hold_disturbance)}")
         if isinstance(setpoint, (float, int)) and not isinstance(setpoint, bool):
             if not math.isfinite(setpoint):
                 raise ValueError(f"setpoint must be finite; got {quote(setpoint)}")
