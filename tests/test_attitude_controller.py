@@ -176,7 +176,8 @@ def test_the_roll_loop_without_its_integral_action_settles_a_sideways_push_soone
 
 def test_the_estimate_is_held_while_the_torso_is_held_at_its_limit() -> None:
     """A plan past ±max_angle_rad is held at the limit, and the next step keeps d̂: the trunk's unexplained motion
-    there is the clamp's (an anti-windup); the same motion away from the limit is learned."""
+    there is the clamp's (an anti-windup); the same motion away from the limit is learned; a torso measured past
+    the limit holds d̂ too."""
     ts, limit = 0.005, ATTITUDE_PITCH.max_angle_rad
     estimates = []
     for planned in (limit + 0.1, limit - 0.1):
@@ -186,3 +187,8 @@ def test_the_estimate_is_held_while_the_torso_is_held_at_its_limit() -> None:
         axis.acceleration(0.3, 0.5, 0.0)  # a rate the applied acceleration does not explain
         estimates.append(axis.mpc.input_disturbance)
     assert estimates[0] == 0.0 < abs(estimates[1])
+    past = AttitudeAxis(ATTITUDE_PITCH, ts)  # a plan inside the limit, the torso measured past it
+    past.acceleration(0.3, 0.0, 0.0)
+    assert past.held_within_limit(limit - 0.1, limit + 0.05, 0.0) == limit - 0.1 and past.at_limit is True
+    past.acceleration(0.3, 0.5, 0.0)
+    assert past.mpc.input_disturbance == 0.0

@@ -133,7 +133,7 @@ def test_the_attitude_controller_settles_forward_no_slower_than_standing_still(p
 def test_the_attitude_controller_forgets_an_ended_push_and_settles_before_standing_still() -> None:
     """60 N for 0.1 s forward at the neck: the pitch loop's estimate released at 1 Hz (shipped) settles the CoM no
     later than the open loop; forgetting the push at the 0.5 Hz it learns one, the trunk overshot upright and
-    the CoM settled after it (measured 0.59, 1.51 and 1.15 s with the push at 1.5 s)."""
+    the CoM settled after it (measured 0.59, 1.51 and 1.155 s)."""
     push = {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}
     shipped, theirs = (run(c, duration_s=4.0, push=push) for c in ("attitude", "open-loop"))
     scenario = build_scenario({"robot": "coman", "controller": "attitude", "duration_s": 4.0, "push": push}, "test")

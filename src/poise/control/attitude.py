@@ -209,12 +209,12 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: left the trunk's slow tail: 60 N for 0.1 s forward at the neck puts d̂ at 3.5 rad/s² (the push's torque
 #: on the trunk, d_raw 21 rad/s² at its peak, nothing after it), and d̂ then decays with 0.32 s while the
 #: loop cancels a push that has ended: the trunk overshoots upright to −1.4° and returns over a second (the
-#: CoM settles in 1.51 s, the standing posture's in 1.16; with 1 Hz both ways 24 of 102 settled later, but
+#: CoM settles in 1.51 s, the standing posture's in 1.15; with 1 Hz both ways 24 of 102 settled later, but
 #: it fell under 255 N on the torso's forward diagonals, 0.25 Hz 1.88 s there). Shipped: learned at 0.5 Hz,
 #: released at 1 Hz (``input_disturbance_release_hz``; a held push, 30 N at the neck, is still learned to
 #: its 10.3 rad/s²): there 0.59 s. Lab grids (open loop and this loop, 2026-12-25, the 2-vCPU machine):
 #: COMAN's no-harm pushes settle later than the standing posture's in 16 of 104 (45 before), with no harm;
-#: with stiff joints the one harm (150 N forward-left at the neck) stands, 9 of 39 later; the G1 no harm,
+#: with stiff joints the push of its one harm (150 N forward-left at the neck) stands now, 9 of 39 later; the G1 no harm,
 #: 2 of 54 later, once the estimate is held while the torso is at its angle limit
 #: (:meth:`AttitudeAxis.held_within_limit`; released without that hold it fell under 200 N backward at the
 #: G1's pelvis). The rate is where the grids' marginal cases fall either way: released at 0.75 Hz or 2 Hz the
@@ -281,7 +281,7 @@ class AttitudeAxis:
 
     def held_within_limit(self, planned: float, measured: float, target: float) -> float:
         """The planned torso angle (rad) held within ±``max_angle_rad`` of ``target``; notes whether the
-        plan or the ``measured`` angle was at or past that limit (``at_limit``, for the next period).
+        plan or the ``measured`` angle was past that limit (``at_limit``, for the next period).
 
         There the accelerations EPSAC made are not the ones the torso follows, and the difference is
         not a disturbance: learned as one, it winds up (measured on the Unitree G1, 200 N for 0.1 s
@@ -290,7 +290,7 @@ class AttitudeAxis:
         """
         limit = self.params.max_angle_rad
         held = min(max(planned, target - limit), target + limit)
-        self.at_limit = held != planned or abs(measured - target) > limit
+        self.at_limit = bool(held != planned or abs(measured - target) > limit)
         return held
 
     @property

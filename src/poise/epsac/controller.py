@@ -44,7 +44,8 @@ and predicts it held over the horizon, acting on the state like the input
 but not through the feedthrough: Ȳ gains (g_k − D)·d̂. The optimum then
 cancels a lasting d̂ (u → −d̂), the integral action the realignment removed.
 With ``input_disturbance_release_hz`` f_r as well, a step that takes d̂
-toward zero, (d_raw − d̂)·d̂ < 0, uses a = e^{−2π f_r T_s} instead: a
+toward zero, (d_raw − d̂)·d̂ < 0 (one that crosses zero too), uses
+a = e^{−2π f_r T_s} instead: a
 disturbance that has ended (a short push) is forgotten at f_r while a new
 one is learned at f_d, so the loop does not go on cancelling a force that
 is no longer there.
@@ -394,7 +395,8 @@ class Epsac:
             ValueError: naming the argument: a NaN, infinite or non-numeric
                 measurement, set point or state, a state of the wrong size, or
                 bounds that are NaN, of the wrong infinity or inconsistent (see
-                the constructor's ``u_min``). The controller's state is left unchanged.
+                the constructor's ``u_min``), a ``hold_disturbance`` that is not a bool.
+                The controller's state is left unchanged.
         """
         if not math.isfinite(require_real("y_measured", y_measured)):
             raise ValueError(f"y_measured must be finite; got {quote(y_measured)}")
