@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -197,3 +198,17 @@ def test_a_held_push_moves_the_zmp_further_by_the_laws_admittance(direction_deg:
     share = held_force_share(CompliantParams(), coman_info())[axis]
     assert offsets[0] > 0.04  # the push moved the open loop's ZMP by centimetres
     assert offsets[1] / offsets[0] == pytest.approx(1.0 / share, rel=0.02)
+
+
+@pytest.mark.parametrize("push", [
+    {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0},
+    {"peak_n": 195.0, "duration_s": 0.1, "at_s": 1.0, "body": "torso", "direction_deg": 0.0},
+], ids=["pelvis-200N-backward", "torso-195N-forward"])
+def test_its_falls_where_the_standing_posture_stands_are_its_gains(push: dict) -> None:
+    """Half sines the open loop stands (no-harm grid): the law with its published gains falls, and the same pipeline
+    with the gains K and C zeroed stands, so the fall is the law's (the hip moved toward the ZMP error), not the
+    baseline's plumbing. With K alone zeroed, 90 N backward at the neck still fell (its C term)."""
+    scenario = build_scenario({"duration_s": 4.0, "push": push}, "test")
+    assert run(scenario, controller=CompliantStabilizer()).result.fell
+    inert = replace(CompliantParams(), kx=0.0, ky=0.0, cx=0.0, cy=0.0)
+    assert not run(scenario, controller=CompliantStabilizer(inert)).result.fell
