@@ -48,8 +48,11 @@ def test_settling_counts_the_half_sine_pushes_both_stood_where_the_controller_se
         row["com_settling_time_s"] = settling.get((row["controller"], row["push_peak_n"]))
     held = [{**row, "push_shape": "constant", "push_duration_s": 2.0, "com_settling_time_s": 9.0 if
              row["controller"] == "zmp" else 0.1} for row in table]
-    summary = analyse(table + held)["summary"]["zmp"]
+    analysis = analyse(table + held)
+    summary = analysis["summary"]["zmp"]
     assert (summary["settled_slower"], summary["settled_both"]) == (1, 2)
+    (late,) = analysis["settled_later"]  # the one case counted, with both times
+    assert (late["controller"], late["peak_n"], late["settling_s"], late["open_loop_settling_s"]) == ("zmp", 60.0, 0.7, 0.5)
 
 
 def test_a_study_without_the_open_loop_is_refused() -> None:

@@ -125,20 +125,22 @@ def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
             capacities[kind.label][controller][f"{direction:g}"] = capacity
             if open_capacity > 0.0:
                 margins[controller][kind.label].append(capacity / open_capacity)
-    settling = _settling(paired)
+    settling, later = _settling(paired)
     summary = {c: {"harms": sum(h["controller"] == c for h in harms), **settling[c],
                    "margin_min": {k: min(v) for k, v in margins[c].items()},
                    "margin_median": {k: float(np.median(v)) for k, v in margins[c].items()}}
                for c in controllers}
-    return {"controllers": controllers, "cases": cases, "harms": harms, "summary": summary,
+    return {"controllers": controllers, "cases": cases, "harms": harms, "summary": summary, "settled_later": later,
             "grid_capacity_n": {k: dict(v) for k, v in capacities.items()},
             "kinds": sorted({kind.label for kind, _ in table})}
 
 
-def _settling(cases: Sequence[Case]) -> defaultdict[str, dict[str, int]]:
+def _settling(cases: Sequence[Case]) -> tuple[defaultdict[str, dict[str, int]], list[dict[str, object]]]:
     """Per controller: ``settled_both``, the impulsive cases where both stood and settled, and
-    ``settled_slower``, those where it settled more than :data:`SETTLING_TOLERANCE_S` later."""
+    ``settled_slower``, those where it settled more than :data:`SETTLING_TOLERANCE_S` later; and those
+    cases themselves (the push, its settling time and the open loop's, s), in the harms' order."""
     counts: defaultdict[str, dict[str, int]] = defaultdict(lambda: {"settled_both": 0, "settled_slower": 0})
+    later: list[dict[str, object]] = []
     for case in cases:
         if case.fell or case.open_loop_fell or case.row["push_shape"] != "half-sine":
             continue
@@ -147,8 +149,11 @@ def _settling(cases: Sequence[Case]) -> defaultdict[str, dict[str, int]]:
             continue
         tally = counts[str(case.row["controller"])]
         tally["settled_both"] += 1
-        tally["settled_slower"] += float(ours) > float(theirs) + SETTLING_TOLERANCE_S
-    return counts
+        if float(ours) > float(theirs) + SETTLING_TOLERANCE_S:
+            tally["settled_slower"] += 1
+            later.append({**_harm(case.row), "settling_s": float(ours), "open_loop_settling_s": float(theirs)})
+    later.sort(key=lambda c: (c["controller"], c["push"], c["direction_deg"], c["peak_n"]))
+    return counts, later
 
 
 def physical_bounds(robot: str, analysis: Mapping[str, object],
@@ -187,6 +192,12 @@ def markdown(analysis: Mapping[str, object], bounds: Mapping[str, Mapping[str, f
             lines.append(f"| {h['controller']} | {h['push']} | {h['direction_deg']:g} | {h['peak_n']:g} | {bound:.0f} |")
     else:
         lines += ["No case where a controller fell and the open loop stood."]
+    if analysis["settled_later"]:
+        lines += ["", "## Where a controller settled later than the open loop", "",
+                  "| controller | push | direction (°) | peak (N) | settling (s) | open loop's (s) |",
+                  "|---|---|---|---|---|---|"]
+        lines += [f"| {c['controller']} | {c['push']} | {c['direction_deg']:g} | {c['peak_n']:g} | "
+                  f"{c['settling_s']:.2f} | {c['open_loop_settling_s']:.2f} |" for c in analysis["settled_later"]]
     return "\n".join(lines) + "\n"
 
 
