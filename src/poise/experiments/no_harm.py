@@ -85,7 +85,8 @@ def _kind(row: Mapping[str, object]) -> PushKind:
     return PushKind(str(row["push_body"]), str(row["push_shape"]), float(row["push_duration_s"]))
 
 
-def _harm(row: Mapping[str, object]) -> dict[str, object]:
+def _push_case(row: Mapping[str, object]) -> dict[str, object]:
+    """A run's controller and push (kind, direction, peak): the fields of a harm or a late settler."""
     kind = _kind(row)
     return {"controller": str(row["controller"]), "push": kind.label, "body": kind.body, "shape": kind.shape,
             "duration_s": kind.duration_s, "direction_deg": float(row["push_direction_deg"]),
@@ -108,7 +109,7 @@ def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
     if not any(OPEN_LOOP in per for per in table.values()):
         raise NoHarmError("the study has no open-loop runs to compare with")
     paired, _ = pair_with_open_loop(rows)
-    harms = [_harm(c.row) for c in paired if c.harm]
+    harms = [_push_case(c.row) for c in paired if c.harm]
     harms.sort(key=lambda h: (h["push"], h["direction_deg"], h["controller"], h["peak_n"]))
     cases = len(paired)
     margins: dict[str, dict[str, list[float]]] = {c: defaultdict(list) for c in controllers}
@@ -138,7 +139,8 @@ def analyse(rows: Sequence[Mapping[str, object]]) -> dict[str, object]:
 def _settling(cases: Sequence[Case]) -> tuple[defaultdict[str, dict[str, int]], list[dict[str, object]]]:
     """Per controller: ``settled_both``, the impulsive cases where both stood and settled, and
     ``settled_slower``, those where it settled more than :data:`SETTLING_TOLERANCE_S` later; and those
-    cases themselves (the push, its settling time and the open loop's, s), in the harms' order."""
+    cases themselves (the push, its settling time and the open loop's, s), by controller, push, direction
+    and peak."""
     counts: defaultdict[str, dict[str, int]] = defaultdict(lambda: {"settled_both": 0, "settled_slower": 0})
     later: list[dict[str, object]] = []
     for case in cases:
@@ -151,7 +153,7 @@ def _settling(cases: Sequence[Case]) -> tuple[defaultdict[str, dict[str, int]], 
         tally["settled_both"] += 1
         if float(ours) > float(theirs) + SETTLING_TOLERANCE_S:
             tally["settled_slower"] += 1
-            later.append({**_harm(case.row), "settling_s": float(ours), "open_loop_settling_s": float(theirs)})
+            later.append({**_push_case(case.row), "settling_s": float(ours), "open_loop_settling_s": float(theirs)})
     later.sort(key=lambda c: (c["controller"], c["push"], c["direction_deg"], c["peak_n"]))
     return counts, later
 
