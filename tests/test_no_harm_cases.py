@@ -16,6 +16,7 @@ from sim_helpers import run
 import poise
 from poise.config import build_scenario
 from poise.control.attitude import ATTITUDE_PITCH, AttitudeController
+from poise.control.integrated import INTEGRATED_ROLL, IntegratedNoCompensation
 from poise.control.zmp import ZMP_CONTROLLER, ZmpController
 from poise.experiments.no_harm import SETTLING_TOLERANCE_S
 from poise.robot.robot_data import RobotDataMissing, example_robot_data_dir
@@ -143,6 +144,28 @@ def test_the_attitude_controller_forgets_an_ended_push_and_settles_before_standi
     standing_still = theirs.metrics["com_settling_time_s"]
     assert shipped.metrics["com_settling_time_s"] <= standing_still + SETTLING_TOLERANCE_S
     assert symmetric.metrics["com_settling_time_s"] > standing_still + SETTLING_TOLERANCE_S
+
+
+@pytest.mark.parametrize(("robot", "peak_n"), [("coman", 300.0), ("g1", 350.0)], ids=["coman-300N", "g1-350N"])
+def test_nis_free_body_roll_settles_a_sideways_pelvis_push_no_slower_than_standing_still(robot: str,
+                                                                                         peak_n: float) -> None:
+    """0.1 s to the left at the pelvis (COMAN 300 N, the G1 350 N; the standing posture stands both): NI's roll
+    loop returning the trunk as a free body (shipped) settles the CoM no later than the open loop; along the
+    first-order reference it settled later (measured, COMAN: 1.31, 1.47 and 1.39 s; the G1: 1.82, 2.60 and 2.09 s)."""
+    if robot == "g1":
+        try:
+            example_robot_data_dir("g1_description")
+        except RobotDataMissing:
+            pytest.skip("example-robot-data not installed: pip install 'poise[robots]'")
+    push = {"peak_n": peak_n, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 90.0}
+    shipped, theirs = (run(c, duration_s=4.0, robot=robot, push=push) for c in ("integrated-ni", "open-loop"))
+    scenario = build_scenario({"robot": robot, "controller": "integrated-ni", "duration_s": 4.0, "push": push}, "test")
+    first_order = poise.run(scenario, IntegratedNoCompensation(roll=replace(INTEGRATED_ROLL, return_time_s=None)))
+    assert INTEGRATED_ROLL.return_time_s is not None
+    assert not (shipped.result.fell or theirs.result.fell or first_order.result.fell)
+    standing_still = theirs.metrics["com_settling_time_s"]
+    assert shipped.metrics["com_settling_time_s"] <= standing_still + SETTLING_TOLERANCE_S
+    assert first_order.metrics["com_settling_time_s"] > standing_still + SETTLING_TOLERANCE_S
 
 
 @pytest.mark.parametrize("push", [{"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0},

@@ -11,6 +11,7 @@ from test_cli import assert_one_line_refusal, poise_main
 
 from poise.config import build_scenario
 from poise.control.registry import make_controller
+from poise.epsac.gain import gain_row
 from poise.errors import ConfigError
 from poise.experiments.robust_vs_penalty import OPEN_LOOP, analyse, loop_table, markdown
 from poise.experiments.columns import scenario_columns
@@ -38,7 +39,8 @@ def test_robust_mode_is_refused_on_one_line(fields: dict, expected: str, tmp_pat
 
 
 def _loops(mode: str | None, strength: float | None = None) -> list:  # type: ignore[type-arg]
-    """The four EPSAC loops of the integrated controller built for ``mode``, started on COMAN."""
+    """The four EPSAC loops of the integrated controller built for ``mode``, started on COMAN, each with the
+    error profile its penalty is matched on (None: the set-point step; the free-body roll loop's own)."""
     from poise.robot.registry import load_robot
     from poise.robot.estimator import Estimator
     from poise.robot.info import robot_info
@@ -49,20 +51,31 @@ def _loops(mode: str | None, strength: float | None = None) -> list:  # type: ig
     state = Estimator(robot, 0.005).reset(SensorReader(robot).read(robot.standing_data()))
     controller = make_controller("integrated", strength, mode)
     controller.reset(state, robot_info(robot, 0.005))
-    return [axis.mpc for axis in controller.zmp.axes + controller.attitude.axes]
+    return ([(axis.mpc, None) for axis in controller.zmp.axes]
+            + [(axis.mpc, axis.reference_error) for axis in controller.attitude.axes])
+
+
+def _first_move(loop: object, profile: np.ndarray | None) -> float:
+    """The unconstrained move from rest per unit error of ``profile`` (the set-point step's γ if None)."""
+    return loop.first_move_gain if profile is None else float(gain_row(loop.G_used, loop.weight) @ profile)
 
 
 def test_each_mode_reaches_every_epsac_loop() -> None:
     """robust: G_c, no penalty; nominal: G, no penalty; matched: G with the penalty that moves as robust does."""
     robust, nominal, matched = (_loops(m) for m in ("robust", "nominal", "matched"))
-    for r, n, m in zip(robust, nominal, matched):
+    assert sum(profile is not None for _, profile in robust) == 1  # I's roll loop returns as a free body
+    for (r, profile), (n, _), (m, _) in zip(robust, nominal, matched):
         assert not np.allclose(r.G_used, r.G) and r.weight == 0.0
         assert np.allclose(n.G_used, n.G) and n.weight == 0.0
         assert np.allclose(m.G_used, m.G) and m.weight > 0.0
-        assert m.first_move_gain == pytest.approx(r.first_move_gain, rel=1e-6)
-        assert abs(n.first_move_gain) > 5 * abs(r.first_move_gain)
+        robust_move, nominal_move = _first_move(r, profile), _first_move(n, profile)
+        assert _first_move(m, profile) == pytest.approx(robust_move, rel=1e-6)
+        if profile is None:
+            assert abs(nominal_move) > 5 * abs(robust_move)
+        else:  # the nominal free-body loop moves the trunk away from upright (docs/robust-extension.md)
+            assert nominal_move * robust_move < 0.0
     half = _loops("matched", 0.5)
-    assert all(0.0 < h.weight < m.weight for h, m in zip(half, matched))  # matched to strength 0.5: less penalty
+    assert all(0.0 < h.weight < m.weight for (h, _), (m, _) in zip(half, matched))  # to strength 0.5: less penalty
     assert make_controller("open-loop", None, "matched").name == "open-loop"  # no EPSAC: nothing to set
 
 

@@ -220,6 +220,17 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: G1's pelvis). The rate is where the grids' marginal cases fall either way: released at 0.75 Hz or 2 Hz the
 #: stiff harm stays, at 1.5 Hz the G1 falls under 200 N backward at the pelvis (16–17 of COMAN's 104 settle
 #: later at every one). With stiff joints, under the paper's push, it still falls at every rate tried.
+#:
+#: The roll loop keeps the first-order reference. Returning the trunk as a free body instead (τ_r 0.15–0.4 s, with
+#: this plan and bound; I's and NI's roll loop does, :data:`poise.control.integrated.INTEGRATED_ROLL`) settles
+#: sideways pushes sooner (lab grids, 2026-12-25, τ_r 0.15 s: later than the standing posture in 2 of COMAN's 104,
+#: 0 of the G1's 54, 5 of the stiff joints' 38), but with stiff joints it falls under 150 N for 0.1 s on a forward
+#: diagonal at the neck, which the standing posture stands, with every variant tried (τ_r 0.15, 0.2, 0.3, 0.4 s; a
+#: 5 rad/s² bound; robust strength 0.5; a 0.03 rad lead; N1 2; the ZMP bound on: forward-left; coasting while a foot
+#: is off: forward-right), the rigid body rocking from foot to foot as it lands. With I's
+#: feed-forward and 2 Hz estimate as well it stands that push but falls under 300 N sideways at the pelvis
+#: (τ_r 0.15 and 0.2 s) or settles it in 2.46 s (0.3 s; the standing posture 1.39 s). A move penalty (λ 0.01–1)
+#: settles the small pushes "sooner" by not returning: 60 N sideways at the neck leaves the trunk leaned 3°.
 ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, zmp_bound=True,
                          input_disturbance_release_hz=1.0)
 ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False, input_disturbance_hz=None)
@@ -248,13 +259,16 @@ class AttitudeAxis:
         self.at_limit = False  # the torso held at its angle limit last period (held_within_limit)
         free_body = params.return_time_s is not None
         self._ahead_s = np.arange(1, params.n2 + 1) * ts  # s of r(t+s), s = Ts … N2·Ts
-        unit_error = None  # the first-order reference's: 1 − α^k (poise.epsac.gain)
-        if free_body:  # R − Ȳ of a unit angle error at rest, rows k = N1 … N2: 1 − (1 + s/τ_r) e^{−s/τ_r}, s = k·Ts
+        #: R − Ȳ of a unit angle error at rest, rows k = N1 … N2, that the λ-matched penalty is matched on: the
+        #: free body's 1 − (1 + s/τ_r) e^{−s/τ_r}, s = k·Ts; None: the first-order reference's 1 − α^k
+        #: (:mod:`poise.epsac.gain`).
+        self.reference_error: FloatArray | None = None
+        if free_body:
             rows_s = np.arange(params.n1, params.n2 + 1) * ts / params.return_time_s
-            unit_error = 1.0 - (1.0 + rows_s) * np.exp(-rows_s)
+            self.reference_error = 1.0 - (1.0 + rows_s) * np.exp(-rows_s)
         self.mpc = Epsac(double_integrator_model(ts), n1=params.n1, n2=params.n2, nu=params.nu,
                          alpha=0.0 if free_body else params.alpha, robust=params.robust,
-                         robust_via=params.robust_via, match_error=unit_error, weight=params.weight,
+                         robust_via=params.robust_via, match_error=self.reference_error, weight=params.weight,
                          u_min=-limit, u_max=limit, disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts),
                          input_disturbance_hz=params.input_disturbance_hz,
                          input_disturbance_release_hz=params.input_disturbance_release_hz)

@@ -38,8 +38,9 @@ and the robot fell; with these settings it holds that push with the CoM
 within 1 cm. The 10 rad/s² bound (60 before) kept the G1's trunk from braking
 so hard under a sideways push at the neck that I fell where the standing
 posture stood (capacity 0.89 of its; 1.02 with the bound). Their roll loop
-measures the torso from the soles (:data:`INTEGRATED_ROLL`); their pitch loop
-is bounded by the trunk's reaction on the ZMP (:data:`INTEGRATED_PITCH`).
+measures the torso from the soles and returns it as a free body
+(:data:`INTEGRATED_ROLL`); their pitch loop is bounded by the trunk's reaction
+on the ZMP (:data:`INTEGRATED_PITCH`).
 
 The ZMP loops of I and NI are the ZMP controller's (:data:`ZMP_CONTROLLER`:
 the CoM plan relaxes in 0.1 s, 0.5 s while the ankles are saturated, the
@@ -115,7 +116,17 @@ INTEGRATED_PITCH = replace(INTEGRATED_ATTITUDE, zmp_bound=True, side_release_m=N
 #: forward-right, NI under 120 N on all four diagonals and 150 N forward-left and forward-right (the no-harm-stiff
 #: study, 2026-12-15); from the soles, with the CoM plan of 0.15 s they then had, I stood all of them and NI all but
 #: the two at 150 N.
-INTEGRATED_ROLL = replace(INTEGRATED_ATTITUDE, from_soles=True)
+#:
+#: It returns the trunk as a free body (``return_time_s`` 0.3 s, the attitude controller's pitch loop's reference,
+#: :class:`~poise.control.attitude.AttitudeParams`), not along the first-order reference of the pitch loop here.
+#: Measured on the no-harm grids (2026-12-25, the 2-vCPU machine): with the first-order reference I's CoM settled
+#: after the open loop's in 1 of COMAN's 104 half-sine pushes and NI's in 4 (250 and 300 N sideways at the pelvis,
+#: 0.06–0.08 s later), NI's in 2 of the G1's 54 (350 N sideways at the pelvis: 2.59 s against 2.08); with the free
+#: body in none, with no fall where the standing posture stands; their grid capacities moved up on COMAN's neck
+#: (I 180 → 210 N forward; NI 120 → 150 N on the backward diagonals) and down once (NI 285 → 255 N forward-right at
+#: the torso, the open loop's 255). With τ_r = 0.15 s the same counts, but NI's capacity on the G1's pelvis's
+#: backward diagonals fell 300 → 250 N. With stiff joints both settle as before (5 of 39 later each: sagittal).
+INTEGRATED_ROLL = replace(INTEGRATED_ATTITUDE, from_soles=True, return_time_s=0.3)
 
 
 class IntegratedNoCompensation(Stabilizer):

@@ -34,7 +34,7 @@ import numpy as np
 
 from poise.config import Scenario
 from poise.control.attitude import ATTITUDE_PITCH, ATTITUDE_ROLL, AttitudeAxis, AttitudeParams
-from poise.control.integrated import INTEGRATED_ATTITUDE
+from poise.control.integrated import INTEGRATED_ATTITUDE, INTEGRATED_ROLL
 from poise.control.registry import ROBUST_MODES
 from poise.control.zmp import ZmpAxis, ZmpParams
 from poise.epsac import first_move_gain, matched_weight, robustify
@@ -105,7 +105,8 @@ def loop_table(robot: str = "coman", ts: float = 0.005) -> dict[str, object]:
     loops = {"ZMP x, y (cart-table, N1 0)": (zmp, ZmpParams(), 1e-3),
              "attitude pitch (free-body return, N1 1)": (attitude, ATTITUDE_PITCH, 1e-3),
              "attitude roll (first order, N1 1)": (attitude, ATTITUDE_ROLL, 1e-3),
-             "I, NI pitch and roll (first order, N1 1)": (attitude, INTEGRATED_ATTITUDE, 1e-3)}
+             "I, NI pitch (first order, N1 1)": (attitude, INTEGRATED_ATTITUDE, 1e-3),
+             "I, NI roll (free-body return, N1 1)": (attitude, INTEGRATED_ROLL, 1e-3)}
     table = {name: {mode: _law(make, p, probe) for mode, p in _modes(base).items()}
              for name, (make, base, probe) in loops.items()}
     readings: dict[str, dict[str, dict[str, object]]] = {}
