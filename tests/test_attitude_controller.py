@@ -160,8 +160,9 @@ def test_from_soles_a_body_rocking_as_one_piece_is_no_error_and_the_roll_loop_fe
 
 
 def test_the_roll_loop_without_its_integral_action_settles_a_sideways_push_sooner() -> None:
-    """60 N for 0.1 s to the left at the neck: with the roll loop's 0.5 Hz input-disturbance estimate the attitude
-    controller's CoM settled in 1.06 s, without it (shipped) in 0.78 s (the standing posture: 0.47 s)."""
+    """60 N for 0.1 s to the left at the neck: with a 0.5 Hz input-disturbance estimate in the roll loop the attitude
+    controller's CoM settles later than without it (shipped): measured 0.52 against 0.48 s, the standing posture
+    0.47 s (along the first-order reference the roll loop had then: 1.06 against 0.78 s)."""
     import poise
     from poise.config import build_scenario
 
@@ -171,7 +172,7 @@ def test_the_roll_loop_without_its_integral_action_settles_a_sideways_push_soone
     integral = poise.run(scenario, AttitudeController(ATTITUDE_PITCH, replace(ATTITUDE_ROLL, input_disturbance_hz=0.5)))
     assert ATTITUDE_ROLL.input_disturbance_hz is None
     assert not shipped.result.fell and not integral.result.fell
-    assert shipped.metrics["com_settling_time_s"] < integral.metrics["com_settling_time_s"] - 0.15
+    assert shipped.metrics["com_settling_time_s"] < integral.metrics["com_settling_time_s"] - 0.02
 
 
 def test_the_estimate_is_held_while_the_torso_is_held_at_its_limit() -> None:

@@ -15,7 +15,7 @@ from sim_helpers import run
 
 import poise
 from poise.config import build_scenario
-from poise.control.attitude import ATTITUDE_PITCH, AttitudeController
+from poise.control.attitude import ATTITUDE_PITCH, ATTITUDE_ROLL, AttitudeController
 from poise.control.integrated import INTEGRATED_ROLL, IntegratedNoCompensation
 from poise.control.zmp import ZMP_CONTROLLER, ZmpController
 from poise.experiments.no_harm import SETTLING_TOLERANCE_S
@@ -79,10 +79,15 @@ def test_the_g1s_attitude_controller_stands_pelvis_pushes_the_standing_posture_s
         assert not run(controller, duration_s=3.5, robot="g1", push=push).result.fell, controller
 
 
-def test_the_attitude_controller_stands_a_stiff_neck_push_the_standing_posture_stands() -> None:
-    """Stiff joints, 150 N for 0.1 s forward-left at the neck (59 % of the feet-flat bound): the open loop and the
-    attitude controller stay up (it fell here while its pitch loop forgot the push as slowly as it learns one)."""
-    push = {"peak_n": 150.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 45.0}
+@pytest.mark.parametrize(("peak_n", "direction_deg"), [(150.0, 45.0), (165.0, 45.0), (160.0, 315.0)],
+                         ids=["150N-forward-left", "165N-forward-left", "160N-forward-right"])
+def test_the_attitude_controller_stands_a_stiff_neck_push_the_standing_posture_stands(peak_n: float,
+                                                                                      direction_deg: float) -> None:
+    """Stiff joints, 0.1 s on the neck's forward diagonals (150 N: 59 % of the feet-flat bound): the open loop and the
+    attitude controller stay up. It fell under 150 N forward-left while its pitch loop forgot the push as slowly as
+    it learns one, and under 165 N forward-left and 160 N forward-right (between the no-harm grid's 30 N steps)
+    while its roll loop returned along the first-order reference."""
+    push = {"peak_n": peak_n, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": direction_deg}
     for controller in ("open-loop", "attitude"):
         assert not run(controller, duration_s=3.5, actuation="stiff", push=push).result.fell, controller
 
@@ -144,6 +149,21 @@ def test_the_attitude_controller_forgets_an_ended_push_and_settles_before_standi
     standing_still = theirs.metrics["com_settling_time_s"]
     assert shipped.metrics["com_settling_time_s"] <= standing_still + SETTLING_TOLERANCE_S
     assert symmetric.metrics["com_settling_time_s"] > standing_still + SETTLING_TOLERANCE_S
+
+
+def test_the_attitude_controllers_free_body_roll_settles_a_sideways_push_no_slower_than_standing_still() -> None:
+    """60 N for 0.1 s to the left at the neck: the roll loop returning the trunk as a free body (shipped) settles the
+    CoM no later than the open loop; along the first-order reference its plan rang at 3 Hz and the CoM settled
+    later (measured 0.48, 0.78 and 0.47 s)."""
+    push = {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}
+    shipped, theirs = (run(c, duration_s=4.0, push=push) for c in ("attitude", "open-loop"))
+    scenario = build_scenario({"robot": "coman", "controller": "attitude", "duration_s": 4.0, "push": push}, "test")
+    first_order = poise.run(scenario, AttitudeController(ATTITUDE_PITCH, replace(ATTITUDE_ROLL, return_time_s=None)))
+    assert ATTITUDE_ROLL.return_time_s is not None
+    assert not (shipped.result.fell or theirs.result.fell or first_order.result.fell)
+    standing_still = theirs.metrics["com_settling_time_s"]
+    assert shipped.metrics["com_settling_time_s"] <= standing_still + SETTLING_TOLERANCE_S
+    assert first_order.metrics["com_settling_time_s"] > standing_still + SETTLING_TOLERANCE_S
 
 
 @pytest.mark.parametrize(("robot", "peak_n"), [("coman", 300.0), ("g1", 350.0)], ids=["coman-300N", "g1-350N"])

@@ -143,18 +143,20 @@ class AttitudeParams:
 
 
 #: The seed's first-order reference with a torso plan (τ = 0.1 s, 0.1 rad anti-windup) and a
-#: 10 rad/s² acceleration bound: the attitude controller's roll loop, and (with a faster
-#: disturbance estimate) I's and NI's loops (:data:`poise.control.integrated.INTEGRATED_ATTITUDE`).
-#: Measured: the free-body reference in roll let the Unitree G1's heavy trunk roll with a push at
-#: the neck and carry the CoM sideways (capacity 0.72 of the standing posture's); this holds it
-#: (1.05). In pitch the free body stays: with this reference the trunk's braking at a pelvis push's
-#: onset cost COMAN 7–13 % of the standing posture's capacity there.
+#: 10 rad/s² acceleration bound: with a faster disturbance estimate, I's and NI's pitch loop
+#: (:data:`poise.control.integrated.INTEGRATED_ATTITUDE`); the roll loops keep its plan and bound and
+#: return as a free body (:data:`ATTITUDE_ROLL`, :data:`poise.control.integrated.INTEGRATED_ROLL`).
+#: Measured: the free-body reference in roll without this plan and bound let the Unitree G1's heavy
+#: trunk roll with a push at the neck and carry the CoM sideways (capacity 0.72 of the standing
+#: posture's); with them it holds it (1.05 with the first-order reference). In the attitude
+#: controller's pitch the free body without them stays: with this reference the trunk's braking at a
+#: pelvis push's onset cost COMAN 7–13 % of the standing posture's capacity there.
 FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_acceleration_rad_s2=10.0,
                                       reference_time_constant_s=0.1, max_lead_rad=0.1)
 
 #: The attitude controller's pitch and roll loops: :class:`AttitudeParams` and
 #: :data:`FIRST_ORDER_ATTITUDE` measuring the torso from the soles, the roll loop
-#: without feed-forward. Measured on COMAN, 0.1 s half sines at the pelvis that the
+#: without feed-forward (and returning as a free body, below). Measured on COMAN, 0.1 s half sines at the pelvis that the
 #: standing posture survives near the feet-flat bound (300 N sideways, 450 N on the
 #: forward diagonals, 200 N backward): the loops measuring from the vertical
 #: straightened a trunk that rocked with the feet, and an upper body turning
@@ -203,7 +205,8 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: The roll loop has no input-disturbance estimate (its integral action): with the 0.5 Hz one the
 #: CoM settled after the standing posture's in 47 of the no-harm study's 104 half-sine pushes on
 #: COMAN, without it in 43 (60 N sideways at the neck: 0.78 s against 1.06 s; the standing posture
-#: 0.47 s), with no new harm on COMAN, the G1 or stiff joints (2026-12-22, the 2-vCPU machine). The
+#: 0.47 s), with no new harm on COMAN, the G1 or stiff joints (2026-12-22, the 2-vCPU machine; along the
+#: first-order reference the loop had then; with its free-body return, below, 0.48 against 0.52 s). The
 #: pitch loop keeps its own: without it 20 of 103 settle later, but the robot falls under 450 N
 #: forward-right at the pelvis, which the standing posture stands. Learned and forgotten at 0.5 Hz it
 #: left the trunk's slow tail: 60 N for 0.1 s forward at the neck puts d̂ at 3.5 rad/s² (the push's torque
@@ -221,19 +224,23 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: stiff harm stays, at 1.5 Hz the G1 falls under 200 N backward at the pelvis (16–17 of COMAN's 104 settle
 #: later at every one). With stiff joints, under the paper's push, it still falls at every rate tried.
 #:
-#: The roll loop keeps the first-order reference. Returning the trunk as a free body instead (τ_r 0.15–0.4 s, with
-#: this plan and bound; I's and NI's roll loop does, :data:`poise.control.integrated.INTEGRATED_ROLL`) settles
-#: sideways pushes sooner (lab grids, 2026-12-25, τ_r 0.15 s: later than the standing posture in 2 of COMAN's 104,
-#: 0 of the G1's 54, 5 of the stiff joints' 38), but with stiff joints it falls under 150 N for 0.1 s on a forward
-#: diagonal at the neck, which the standing posture stands, with every variant tried (τ_r 0.15, 0.2, 0.3, 0.4 s; a
-#: 5 rad/s² bound; robust strength 0.5; a 0.03 rad lead; N1 2; the ZMP bound on: forward-left; coasting while a foot
-#: is off: forward-right), the rigid body rocking from foot to foot as it lands. With I's
-#: feed-forward and 2 Hz estimate as well it stands that push but falls under 300 N sideways at the pelvis
-#: (τ_r 0.15 and 0.2 s) or settles it in 2.46 s (0.3 s; the standing posture 1.39 s). A move penalty (λ 0.01–1)
-#: settles the small pushes "sooner" by not returning: 60 N sideways at the neck leaves the trunk leaned 3°.
+#: The roll loop returns the trunk as a free body with τ_r = 0.1 s (with :data:`FIRST_ORDER_ATTITUDE`'s plan and
+#: bound; I's and NI's roll loop too, with 0.3 s, :data:`poise.control.integrated.INTEGRATED_ROLL`). Along the
+#: first-order reference its plan rang at about 3 Hz after a sideways push (60 N for 0.1 s at the neck: ±0.4° for a
+#: second; the CoM settled in 0.78 s, the standing posture's in 0.47 s; now 0.48 s), and on the no-harm grids
+#: (lab, 2026-12-25, the 2-vCPU machine) the CoM settled after the standing posture's in 16 of COMAN's 104
+#: half-sine pushes (now 0), 2 of the G1's 54 (2) and 9 of the stiff joints' 39 (6), with no harm on any grid
+#: either way. Between the grid's 30 N steps, with stiff joints on the neck's forward diagonals (140–175 N in 5 N
+#: steps, all of which the standing posture stands), the first-order loop fell 4 times (165 and 175 N
+#: forward-left, 160 and 170 N forward-right), the free body with 0.1 s never; with 0.15 s twice (150 N
+#: forward-left, 165 N forward-right; later than the standing posture in only 2 of COMAN's 104), 0.2 s three
+#: times, 0.3 s six. With I's feed-forward and 2 Hz estimate and 0.3 s it stood them too, but settled 300 N
+#: sideways at the pelvis in 2.46 s (the standing posture 1.39 s). A move penalty (λ 0.01–1) settles the small
+#: pushes "sooner" by not returning: 60 N sideways at the neck leaves the trunk leaned 3°.
 ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, zmp_bound=True,
                          input_disturbance_release_hz=1.0)
-ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False, input_disturbance_hz=None)
+ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False, input_disturbance_hz=None,
+                        return_time_s=0.1)
 
 
 def side_release_distance_m(params: AttitudeParams, info: RobotInfo, k: int) -> float:

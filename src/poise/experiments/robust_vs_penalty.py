@@ -104,7 +104,7 @@ def loop_table(robot: str = "coman", ts: float = 0.005) -> dict[str, object]:
 
     loops = {"ZMP x, y (cart-table, N1 0)": (zmp, ZmpParams(), 1e-3),
              "attitude pitch (free-body return, N1 1)": (attitude, ATTITUDE_PITCH, 1e-3),
-             "attitude roll (first order, N1 1)": (attitude, ATTITUDE_ROLL, 1e-3),
+             "attitude roll (free-body return, N1 1)": (attitude, ATTITUDE_ROLL, 1e-3),
              "I, NI pitch (first order, N1 1)": (attitude, INTEGRATED_ATTITUDE, 1e-3),
              "I, NI roll (free-body return, N1 1)": (attitude, INTEGRATED_ROLL, 1e-3)}
     table = {name: {mode: _law(make, p, probe) for mode, p in _modes(base).items()}
