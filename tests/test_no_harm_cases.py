@@ -171,7 +171,7 @@ def test_nis_free_body_roll_settles_a_sideways_pelvis_push_no_slower_than_standi
                                                                                          peak_n: float) -> None:
     """0.1 s to the left at the pelvis (COMAN 300 N, the G1 350 N; the standing posture stands both): NI's roll
     loop returning the trunk as a free body (shipped) settles the CoM no later than the open loop; along the
-    first-order reference it settled later (measured, COMAN: 1.31, 1.47 and 1.39 s; the G1: 1.82, 2.60 and 2.09 s)."""
+    first-order reference it settled later (measured, COMAN: 1.31, 1.47 and 1.39 s; the G1: 1.82, 2.59 and 2.08 s)."""
     if robot == "g1":
         try:
             example_robot_data_dir("g1_description")

@@ -11,6 +11,7 @@ from test_cli import assert_one_line_refusal, poise_main
 
 from poise.config import build_scenario
 from poise.control.registry import make_controller
+from poise.epsac import Epsac
 from poise.epsac.gain import gain_row
 from poise.errors import ConfigError
 from poise.experiments.robust_vs_penalty import OPEN_LOOP, analyse, loop_table, markdown
@@ -52,10 +53,10 @@ def _loops(mode: str | None, strength: float | None = None) -> list:  # type: ig
     controller = make_controller("integrated", strength, mode)
     controller.reset(state, robot_info(robot, 0.005))
     return ([(axis.mpc, None) for axis in controller.zmp.axes]
-            + [(axis.mpc, axis.reference_error) for axis in controller.attitude.axes])
+            + [(axis.mpc, axis.match_error) for axis in controller.attitude.axes])
 
 
-def _first_move(loop: object, profile: np.ndarray | None) -> float:
+def _first_move(loop: Epsac, profile: np.ndarray | None) -> float:
     """The unconstrained move from rest per unit error of ``profile`` (the set-point step's γ if None)."""
     return loop.first_move_gain if profile is None else float(gain_row(loop.G_used, loop.weight) @ profile)
 

@@ -142,17 +142,19 @@ class AttitudeParams:
     edge_release_time_s: float | None = None
 
 
-#: The seed's first-order reference with a torso plan (τ = 0.1 s, 0.1 rad anti-windup) and a
-#: 10 rad/s² acceleration bound: with a faster disturbance estimate, I's and NI's pitch loop
-#: (:data:`poise.control.integrated.INTEGRATED_ATTITUDE`); the roll loops keep its plan and bound and
-#: return as a free body (:data:`ATTITUDE_ROLL`, :data:`poise.control.integrated.INTEGRATED_ROLL`).
-#: Measured: the free-body reference in roll without this plan and bound let the Unitree G1's heavy
-#: trunk roll with a push at the neck and carry the CoM sideways (capacity 0.72 of the standing
-#: posture's); with them it holds it (1.05 with the first-order reference). In the attitude
-#: controller's pitch the free body without them stays: with this reference the trunk's braking at a
-#: pelvis push's onset cost COMAN 7–13 % of the standing posture's capacity there.
-FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_acceleration_rad_s2=10.0,
-                                      reference_time_constant_s=0.1, max_lead_rad=0.1)
+#: A torso plan (τ = 0.1 s, 0.1 rad anti-windup) and a 10 rad/s² acceleration bound: the roll loops'
+#: (:data:`ATTITUDE_ROLL`, :data:`poise.control.integrated.INTEGRATED_ROLL`, each returning as a free
+#: body) and, with the seed's first-order reference (:data:`FIRST_ORDER_ATTITUDE`), I's and NI's pitch
+#: loop's. Measured: the free-body reference in roll without this plan and bound let the Unitree G1's
+#: heavy trunk roll with a push at the neck and carry the CoM sideways (capacity 0.72 of the standing
+#: posture's); the first-order reference with them held it (1.05).
+TRUNK_PLAN = AttitudeParams(max_acceleration_rad_s2=10.0, reference_time_constant_s=0.1, max_lead_rad=0.1)
+
+#: :data:`TRUNK_PLAN` with the seed's first-order reference (α = 0.995): with a faster disturbance estimate,
+#: I's and NI's pitch loop (:data:`poise.control.integrated.INTEGRATED_ATTITUDE`). The attitude controller's
+#: pitch loop keeps the free body and no plan: with this reference the trunk's braking at a pelvis push's
+#: onset cost COMAN 7–13 % of the standing posture's capacity there.
+FIRST_ORDER_ATTITUDE = replace(TRUNK_PLAN, return_time_s=None, alpha=0.995)
 
 #: The attitude controller's pitch and roll loops: :class:`AttitudeParams` and
 #: :data:`FIRST_ORDER_ATTITUDE` measuring the torso from the soles, the roll loop
@@ -205,8 +207,10 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: The roll loop has no input-disturbance estimate (its integral action): with the 0.5 Hz one the
 #: CoM settled after the standing posture's in 47 of the no-harm study's 104 half-sine pushes on
 #: COMAN, without it in 43 (60 N sideways at the neck: 0.78 s against 1.06 s; the standing posture
-#: 0.47 s), with no new harm on COMAN, the G1 or stiff joints (2026-12-22, the 2-vCPU machine; along the
-#: first-order reference the loop had then; with its free-body return, below, 0.48 against 0.52 s). The
+#: 0.47 s), with no new harm on COMAN, the G1 or stiff joints (2026-12-22, the 2-vCPU machine, along the
+#: first-order reference the loop had then). With its free-body return (below) the estimate costs less: 0.01–
+#: 0.045 s on six sideways pushes at the neck, torso and pelvis (0.52 against 0.48 s at 60 N), within the
+#: no-harm study's 0.05 s tolerance but never faster (measured 2026-12-25, single runs): it stays out. The
 #: pitch loop keeps its own: without it 20 of 103 settle later, but the robot falls under 450 N
 #: forward-right at the pelvis, which the standing posture stands. Learned and forgotten at 0.5 Hz it
 #: left the trunk's slow tail: 60 N for 0.1 s forward at the neck puts d̂ at 3.5 rad/s² (the push's torque
@@ -215,21 +219,22 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: CoM settles in 1.51 s, the standing posture's in 1.15; with 1 Hz both ways 24 of 102 settled later, but
 #: it fell under 255 N on the torso's forward diagonals, 0.25 Hz 1.88 s there). Shipped: learned at 0.5 Hz,
 #: released at 1 Hz (``input_disturbance_release_hz``; a held push, 30 N at the neck, is still learned to
-#: its 10.3 rad/s²): there 0.59 s. Lab grids (open loop and this loop, 2026-12-25, the 2-vCPU machine):
-#: COMAN's no-harm pushes settle later than the standing posture's in 16 of 104 (45 before), with no harm;
-#: with stiff joints the push of its one harm (150 N forward-left at the neck) stands now, 9 of 39 later; the G1 no harm,
-#: 2 of 54 later, once the estimate is held while the torso is at its angle limit
+#: its 10.3 rad/s²): there 0.59 s. Lab grids (open loop and this loop, 2026-12-25, the 2-vCPU machine, with
+#: the first-order roll loop it then had; with the free-body one, below, 0 and 6): COMAN's no-harm pushes settle
+#: later than the standing posture's in 16 of 104 (45 before), with no harm; with stiff joints the push of its one
+#: harm (150 N forward-left at the neck) stands now, 9 of 39 later; the G1 no harm, 2 of 54 later, once the
+#: estimate is held while the torso is at its angle limit
 #: (:meth:`AttitudeAxis.held_within_limit`; released without that hold it fell under 200 N backward at the
 #: G1's pelvis). The rate is where the grids' marginal cases fall either way: released at 0.75 Hz or 2 Hz the
 #: stiff harm stays, at 1.5 Hz the G1 falls under 200 N backward at the pelvis (16–17 of COMAN's 104 settle
 #: later at every one). With stiff joints, under the paper's push, it still falls at every rate tried.
 #:
-#: The roll loop returns the trunk as a free body with τ_r = 0.1 s (with :data:`FIRST_ORDER_ATTITUDE`'s plan and
-#: bound; I's and NI's roll loop too, with 0.3 s, :data:`poise.control.integrated.INTEGRATED_ROLL`). Along the
+#: The roll loop returns the trunk as a free body with τ_r = 0.1 s (with :data:`TRUNK_PLAN`'s plan and bound;
+#: I's and NI's roll loop too, with 0.3 s, :data:`poise.control.integrated.INTEGRATED_ROLL`). Along the
 #: first-order reference its plan rang at about 3 Hz after a sideways push (60 N for 0.1 s at the neck: ±0.4° for a
 #: second; the CoM settled in 0.78 s, the standing posture's in 0.47 s; now 0.48 s), and on the no-harm grids
 #: (lab, 2026-12-25, the 2-vCPU machine) the CoM settled after the standing posture's in 16 of COMAN's 104
-#: half-sine pushes (now 0), 2 of the G1's 54 (2) and 9 of the stiff joints' 39 (6), with no harm on any grid
+#: half-sine pushes (now 0), 2 of the G1's 54 (now 2) and 9 of the stiff joints' 39 (now 6), with no harm on any grid
 #: either way. Between the grid's 30 N steps, with stiff joints on the neck's forward diagonals (140–175 N in 5 N
 #: steps, all of which the standing posture stands), the first-order loop fell 4 times (165 and 175 N
 #: forward-left, 160 and 170 N forward-right), the free body with 0.1 s never; with 0.15 s twice (150 N
@@ -239,8 +244,7 @@ FIRST_ORDER_ATTITUDE = AttitudeParams(return_time_s=None, alpha=0.995, max_accel
 #: pushes "sooner" by not returning: 60 N sideways at the neck leaves the trunk leaned 3°.
 ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, zmp_bound=True,
                          input_disturbance_release_hz=1.0)
-ATTITUDE_ROLL = replace(FIRST_ORDER_ATTITUDE, from_soles=True, feed_forward=False, input_disturbance_hz=None,
-                        return_time_s=0.1)
+ATTITUDE_ROLL = replace(TRUNK_PLAN, from_soles=True, feed_forward=False, input_disturbance_hz=None, return_time_s=0.1)
 
 
 def side_release_distance_m(params: AttitudeParams, info: RobotInfo, k: int) -> float:
@@ -269,13 +273,13 @@ class AttitudeAxis:
         #: R − Ȳ of a unit angle error at rest, rows k = N1 … N2, that the λ-matched penalty is matched on: the
         #: free body's 1 − (1 + s/τ_r) e^{−s/τ_r}, s = k·Ts; None: the first-order reference's 1 − α^k
         #: (:mod:`poise.epsac.gain`).
-        self.reference_error: FloatArray | None = None
+        self.match_error: FloatArray | None = None
         if free_body:
             rows_s = np.arange(params.n1, params.n2 + 1) * ts / params.return_time_s
-            self.reference_error = 1.0 - (1.0 + rows_s) * np.exp(-rows_s)
+            self.match_error = 1.0 - (1.0 + rows_s) * np.exp(-rows_s)
         self.mpc = Epsac(double_integrator_model(ts), n1=params.n1, n2=params.n2, nu=params.nu,
                          alpha=0.0 if free_body else params.alpha, robust=params.robust,
-                         robust_via=params.robust_via, match_error=self.reference_error, weight=params.weight,
+                         robust_via=params.robust_via, match_error=self.match_error, weight=params.weight,
                          u_min=-limit, u_max=limit, disturbance=DisturbanceModel.lowpass(params.cutoff_hz, ts),
                          input_disturbance_hz=params.input_disturbance_hz,
                          input_disturbance_release_hz=params.input_disturbance_release_hz)

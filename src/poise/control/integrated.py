@@ -29,8 +29,8 @@ stands (1.1°), and a 521 N pelvis push too. On COMAN's no-harm grid it cost 4
 of I's 158 standing pushes of 252 (the 450 N forward pelvis push and 285 N
 diagonal torso pushes; the open loop stands none of them) and no harm.
 
-The attitude loops of I and NI (:data:`INTEGRATED_ATTITUDE`) differ from the
-attitude controller's pitch loop: the seed's first-order reference (α = 0.995),
+The pitch loop of I and NI (:data:`INTEGRATED_ATTITUDE`) differs from the
+attitude controller's: the seed's first-order reference (α = 0.995),
 a torso plan with τ = 0.1 s, a 10 rad/s² bound and a 2 Hz input-disturbance
 estimate. Measured on COMAN, the free-body reference let the trunk swing
 forward 25–33° while the ZMP loop held the 73 N push of Fig. 4 at the pelvis,
@@ -63,7 +63,7 @@ roll loop measured from the soles, 0.1 s stands that pelvis push (settled in
 joints too, and 90 N sideways at the neck settles in 0.42 s against the open
 loop's 0.75 s (1.00 s with 0.15 s; measured 2026-12-22 on the 2-vCPU machine).
 Measured, not shipped: their reference smoothed at α 0.8 (the no-harm grids: no
-CoM of theirs settles after the open loop's on COMAN, 1 and 4 of 104 with 0.9,
+CoM of theirs settled after the open loop's on COMAN, 1 and 4 of 104 with 0.9 and the first-order roll loop then,
 and I holds 40 N at the neck, 35) turns I's trunk 4.0° under the paper's soft
 push (1.1°; the paper's 1.76°) and 31.7° under the G1's scaled pelvis push
 (31.2°; its range 28.6°, the test allows 3° past it): CHANGELOG.
@@ -76,7 +76,7 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
-from poise.control.attitude import FIRST_ORDER_ATTITUDE, AttitudeController, AttitudeParams
+from poise.control.attitude import FIRST_ORDER_ATTITUDE, TRUNK_PLAN, AttitudeController, AttitudeParams
 from poise.control.base import Stabilizer
 from poise.types import BodyReference, RobotInfo, RobotState
 from poise.control.zmp import ZMP_CONTROLLER, ZmpController, ZmpParams
@@ -87,7 +87,7 @@ from poise.rotations import rotation_from_pitch_roll
 
 FloatArray = NDArray[np.float64]
 
-#: The attitude loops' settings inside I and NI (see the module docstring).
+#: The pitch loop's settings inside I and NI (see the module docstring), and the roll loop's base.
 INTEGRATED_ATTITUDE = replace(FIRST_ORDER_ATTITUDE, input_disturbance_hz=2.0)
 
 #: I's and NI's pitch loop: :data:`INTEGRATED_ATTITUDE` with its acceleration bounded by the trunk's reaction on
@@ -117,8 +117,8 @@ INTEGRATED_PITCH = replace(INTEGRATED_ATTITUDE, zmp_bound=True, side_release_m=N
 #: study, 2026-12-15); from the soles, with the CoM plan of 0.15 s they then had, I stood all of them and NI all but
 #: the two at 150 N.
 #:
-#: It returns the trunk as a free body (``return_time_s`` 0.3 s, the attitude controller's pitch loop's reference,
-#: :class:`~poise.control.attitude.AttitudeParams`), not along the first-order reference of the pitch loop here.
+#: It returns the trunk as a free body (``return_time_s`` 0.3 s, :class:`~poise.control.attitude.AttitudeParams`'s
+#: default, with :data:`~poise.control.attitude.TRUNK_PLAN`), not along the first-order reference of the pitch loop.
 #: Measured on the no-harm grids (2026-12-25, the 2-vCPU machine): with the first-order reference I's CoM settled
 #: after the open loop's in 1 of COMAN's 104 half-sine pushes and NI's in 4 (250 and 300 N sideways at the pelvis,
 #: 0.06–0.08 s later), NI's in 2 of the G1's 54 (350 N sideways at the pelvis: 2.59 s against 2.08); with the free
@@ -126,7 +126,8 @@ INTEGRATED_PITCH = replace(INTEGRATED_ATTITUDE, zmp_bound=True, side_release_m=N
 #: (I 180 → 210 N forward; NI 120 → 150 N on the backward diagonals) and down once (NI 285 → 255 N forward-right at
 #: the torso, the open loop's 255). With τ_r = 0.15 s the same counts, but NI's capacity on the G1's pelvis's
 #: backward diagonals fell 300 → 250 N. With stiff joints both settle as before (5 of 39 later each: sagittal).
-INTEGRATED_ROLL = replace(INTEGRATED_ATTITUDE, from_soles=True, return_time_s=0.3)
+INTEGRATED_ROLL = replace(TRUNK_PLAN, input_disturbance_hz=INTEGRATED_ATTITUDE.input_disturbance_hz, from_soles=True,
+                          return_time_s=0.3)
 
 
 class IntegratedNoCompensation(Stabilizer):
