@@ -76,6 +76,20 @@ def test_the_shipped_study_covers_three_points_eight_directions_and_both_push_ki
         assert most > open_loop_most_ns
 
 
+@pytest.mark.parametrize(("edges", "grid"), [("no-harm-edges", "no-harm"), ("no-harm-g1-edges", "no-harm-g1")])
+def test_the_edge_studies_push_between_the_grids_steps(edges: str, grid: str) -> None:
+    """poise sweep no-harm-edges (and its G1 twin): every controller of the no-harm study, the open loop among them,
+    at peaks the no-harm grid does not run, at points and directions it does."""
+    fine, coarse = ([r.scenario for r in load_sweep(name).runs] for name in (edges, grid))
+    assert {s.controller for s in fine} == {s.controller for s in coarse}
+    assert {s.robot for s in fine} == {s.robot for s in coarse}
+    coarse_pushes = {(s.push.body, s.push.direction_deg, s.push.peak_n) for s in coarse if s.push.shape == "half-sine"}
+    coarse_points = {(body, direction) for body, direction, _ in coarse_pushes}
+    for s in fine:
+        assert (s.push.body, s.push.direction_deg) in coarse_points
+        assert (s.push.body, s.push.direction_deg, s.push.peak_n) not in coarse_pushes
+
+
 def test_grids_run_the_union_of_their_products_once() -> None:
     """Two grids sharing a point: the union, the shared run once; giving grid and grids is an error."""
     data = {"robot": "coman", "controller": "open-loop", "duration_s": 1.0,
