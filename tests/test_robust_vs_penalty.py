@@ -39,9 +39,11 @@ def test_robust_mode_is_refused_on_one_line(fields: dict, expected: str, tmp_pat
         plan_sweep({"controller": "zmp", "grid": {"robust_mode": ["robust", "lambda"]}}, "sweep.yaml")
 
 
-def _loops(mode: str | None, strength: float | None = None) -> list:  # type: ignore[type-arg]
-    """The four EPSAC loops of the integrated controller built for ``mode``, started on COMAN, each with the
-    error profile its penalty is matched on (None: the set-point step; the free-body roll loop's own)."""
+def _loops(mode: str | None, strength: float | None = None,
+           controller_name: str = "integrated") -> list:  # type: ignore[type-arg]
+    """The EPSAC loops of a controller (integrated: ZMP x, y, pitch, roll; attitude: pitch, roll) built for ``mode``,
+    started on COMAN, each with the error profile its penalty is matched on (None: the set-point step; a free-body
+    loop's own)."""
     from poise.robot.registry import load_robot
     from poise.robot.estimator import Estimator
     from poise.robot.info import robot_info
@@ -50,10 +52,11 @@ def _loops(mode: str | None, strength: float | None = None) -> list:  # type: ig
 
     robot = RobotModel(load_robot("coman"), load_robot("coman").compile())
     state = Estimator(robot, 0.005).reset(SensorReader(robot).read(robot.standing_data()))
-    controller = make_controller("integrated", strength, mode)
+    controller = make_controller(controller_name, strength, mode)
     controller.reset(state, robot_info(robot, 0.005))
-    return ([(axis.mpc, None) for axis in controller.zmp.axes]
-            + [(axis.mpc, axis.match_error) for axis in controller.attitude.axes])
+    zmp_axes = controller.zmp.axes if controller_name == "integrated" else []
+    attitude_axes = controller.attitude.axes if controller_name == "integrated" else controller.axes
+    return [(axis.mpc, None) for axis in zmp_axes] + [(axis.mpc, axis.match_error) for axis in attitude_axes]
 
 
 def _first_move(loop: Epsac, profile: np.ndarray | None) -> float:
@@ -61,10 +64,12 @@ def _first_move(loop: Epsac, profile: np.ndarray | None) -> float:
     return loop.first_move_gain if profile is None else float(gain_row(loop.G_used, loop.weight) @ profile)
 
 
-def test_each_mode_reaches_every_epsac_loop() -> None:
-    """robust: G_c, no penalty; nominal: G, no penalty; matched: G with the penalty that moves as robust does."""
-    robust, nominal, matched = (_loops(m) for m in ("robust", "nominal", "matched"))
-    assert sum(profile is not None for _, profile in robust) == 1  # I's roll loop returns as a free body
+@pytest.mark.parametrize(("controller_name", "free_body_loops"), [("integrated", 1), ("attitude", 2)])
+def test_each_mode_reaches_every_epsac_loop(controller_name: str, free_body_loops: int) -> None:
+    """robust: G_c, no penalty; nominal: G, no penalty; matched: G with the penalty that moves as robust does.
+    I's roll loop returns the trunk as a free body, and both of the attitude controller's loops do."""
+    robust, nominal, matched = (_loops(m, controller_name=controller_name) for m in ("robust", "nominal", "matched"))
+    assert sum(profile is not None for _, profile in robust) == free_body_loops
     for (r, profile), (n, _), (m, _) in zip(robust, nominal, matched):
         assert not np.allclose(r.G_used, r.G) and r.weight == 0.0
         assert np.allclose(n.G_used, n.G) and n.weight == 0.0
@@ -75,7 +80,7 @@ def test_each_mode_reaches_every_epsac_loop() -> None:
             assert abs(nominal_move) > 5 * abs(robust_move)
         else:  # the nominal free-body loop moves the trunk away from upright (docs/robust-extension.md)
             assert nominal_move * robust_move < 0.0
-    half = _loops("matched", 0.5)
+    half = _loops("matched", 0.5, controller_name)
     assert all(0.0 < h.weight < m.weight for (h, _), (m, _) in zip(half, matched))  # to strength 0.5: less penalty
     assert make_controller("open-loop", None, "matched").name == "open-loop"  # no EPSAC: nothing to set
 
