@@ -1,18 +1,33 @@
 """Shared helpers of the simulation tests: one place that runs a scenario, one that gives COMAN's RobotInfo,
-one that builds a RobotState of COMAN standing."""
+one that builds a RobotState of COMAN standing, and the mark of the tests that need the Unitree G1."""
 
 from __future__ import annotations
 
 from functools import lru_cache
 
 import numpy as np
+import pytest
 
 from poise.config import build_scenario
 from poise.loop import RunOutcome
 from poise.robot.info import standing_info
 from poise.robot.registry import load_robot
+from poise.robot.robot_data import RobotDataMissing, example_robot_data_dir
 from poise.types import RobotInfo, RobotState
 import poise
+
+
+def _g1_installed() -> bool:
+    """Whether the Unitree G1's model (example-robot-data, the robots extra) is installed."""
+    try:
+        example_robot_data_dir("g1_description")
+    except RobotDataMissing:
+        return False
+    return True
+
+
+#: Skips a test of the Unitree G1 where its model is not installed.
+needs_g1 = pytest.mark.skipif(not _g1_installed(), reason="example-robot-data not installed: pip install 'poise[robots]'")
 
 
 @lru_cache(maxsize=None)

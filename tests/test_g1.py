@@ -17,6 +17,8 @@ import mujoco
 import numpy as np
 import pytest
 
+from sim_helpers import needs_g1
+
 from poise.config import build_scenario
 from poise.control.integrated import INTEGRATED_PITCH
 from poise.loop import RunOutcome
@@ -33,7 +35,6 @@ try:
     URDF = example_robot_data_dir("g1_description") / "urdf" / "g1_29dof_rev_1_0.urdf"
 except RobotDataMissing:
     URDF = None
-needs_g1 = pytest.mark.skipif(URDF is None, reason="example-robot-data not installed: pip install 'poise[robots]'")
 G1 = load_robot("g1") if URDF is not None else None
 #: The spec file's sole: the rectangle and F/T height (in the RobotSpec) and the plane below the ankle (its build).
 G1_FILE = read_yaml(SPECS / "g1.yaml")

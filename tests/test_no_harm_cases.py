@@ -11,15 +11,15 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from sim_helpers import run
+from sim_helpers import needs_g1, run
 
 import poise
 from poise.config import build_scenario
+from poise.control.base import Stabilizer
 from poise.control.attitude import ATTITUDE_PITCH, ATTITUDE_ROLL, AttitudeController
 from poise.control.integrated import INTEGRATED_ROLL, IntegratedNoCompensation
 from poise.control.zmp import ZMP_CONTROLLER, ZmpController
 from poise.experiments.no_harm import SETTLING_TOLERANCE_S
-from poise.robot.robot_data import RobotDataMissing, example_robot_data_dir
 
 #: (controller, push): the push the open loop survives and the controller once fell under.
 CASES = [
@@ -68,13 +68,10 @@ def test_a_push_the_standing_posture_survives_is_survived(controller: str, push:
     # and released as shipped, it fell
     {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 180.0},
 ], ids=["350N-left", "200N-backward"])
+@needs_g1
 def test_the_g1s_attitude_controller_stands_pelvis_pushes_the_standing_posture_stands(push: dict) -> None:
     """The G1 pushed for 0.1 s at the pelvis near the feet-flat bound: the open loop and the attitude controller
     stay up."""
-    try:
-        example_robot_data_dir("g1_description")
-    except RobotDataMissing:
-        pytest.skip("example-robot-data not installed: pip install 'poise[robots]'")
     for controller in ("open-loop", "attitude"):
         assert not run(controller, duration_s=3.5, robot="g1", push=push).result.fell, controller
 
@@ -92,13 +89,10 @@ def test_the_attitude_controller_stands_a_stiff_neck_push_the_standing_posture_s
         assert not run(controller, duration_s=3.5, actuation="stiff", push=push).result.fell, controller
 
 
+@needs_g1
 def test_the_g1s_trunk_does_not_roll_it_over_where_it_stands() -> None:
     """The G1 pushed sideways at the neck with 200 N for 0.1 s (12.7 N·s; the standing G1 survives 13.9): I and
     the attitude controller stay up (their trunks once braked or rolled so that they fell)."""
-    try:
-        example_robot_data_dir("g1_description")
-    except RobotDataMissing:
-        pytest.skip("example-robot-data not installed: pip install 'poise[robots]'")
     push = {"peak_n": 200.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}
     for controller in ("open-loop", "integrated", "attitude"):
         assert not run(controller, duration_s=3.0, robot="g1", push=push).result.fell, controller
@@ -136,56 +130,50 @@ def test_the_attitude_controller_settles_forward_no_slower_than_standing_still(p
     assert ours.metrics["com_settling_time_s"] <= theirs.metrics["com_settling_time_s"] + SETTLING_TOLERANCE_S
 
 
+def _settles_in_time_and_undone_later(controller: str, undone: Stabilizer, push: dict, **fields: object) -> None:
+    """A 4 s run of this push: ``controller`` as shipped settles the CoM no later than the open loop (the no-harm
+    study's tolerance), ``undone`` (the same controller with the mechanism under test undone) later; all stand."""
+    shipped, theirs = (run(c, duration_s=4.0, push=push, **fields) for c in (controller, "open-loop"))
+    scenario = build_scenario({"robot": "coman", "controller": controller, "duration_s": 4.0, "push": push, **fields},
+                              "test")
+    variant = poise.run(scenario, undone)
+    assert not (shipped.result.fell or theirs.result.fell or variant.result.fell)
+    standing_still = theirs.metrics["com_settling_time_s"]
+    assert shipped.metrics["com_settling_time_s"] <= standing_still + SETTLING_TOLERANCE_S
+    assert variant.metrics["com_settling_time_s"] > standing_still + SETTLING_TOLERANCE_S
+
+
 def test_the_attitude_controller_forgets_an_ended_push_and_settles_before_standing_still() -> None:
     """60 N for 0.1 s forward at the neck: the pitch loop's estimate released at 1 Hz (shipped) settles the CoM no
     later than the open loop; forgetting the push at the 0.5 Hz it learns one, the trunk overshot upright and
     the CoM settled after it (measured 0.59, 1.51 and 1.155 s)."""
-    push = {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck"}
-    shipped, theirs = (run(c, duration_s=4.0, push=push) for c in ("attitude", "open-loop"))
-    scenario = build_scenario({"robot": "coman", "controller": "attitude", "duration_s": 4.0, "push": push}, "test")
-    symmetric = poise.run(scenario, AttitudeController(replace(ATTITUDE_PITCH, input_disturbance_release_hz=None)))
     assert ATTITUDE_PITCH.input_disturbance_release_hz is not None
-    assert not (shipped.result.fell or theirs.result.fell or symmetric.result.fell)
-    standing_still = theirs.metrics["com_settling_time_s"]
-    assert shipped.metrics["com_settling_time_s"] <= standing_still + SETTLING_TOLERANCE_S
-    assert symmetric.metrics["com_settling_time_s"] > standing_still + SETTLING_TOLERANCE_S
+    symmetric = AttitudeController(replace(ATTITUDE_PITCH, input_disturbance_release_hz=None))
+    _settles_in_time_and_undone_later("attitude", symmetric, {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0,
+                                                              "body": "neck"})
 
 
 def test_the_attitude_controllers_free_body_roll_settles_a_sideways_push_no_slower_than_standing_still() -> None:
     """60 N for 0.1 s to the left at the neck: the roll loop returning the trunk as a free body (shipped) settles the
     CoM no later than the open loop; along the first-order reference its plan rang at 3 Hz and the CoM settled
     later (measured 0.48, 0.78 and 0.47 s)."""
-    push = {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0}
-    shipped, theirs = (run(c, duration_s=4.0, push=push) for c in ("attitude", "open-loop"))
-    scenario = build_scenario({"robot": "coman", "controller": "attitude", "duration_s": 4.0, "push": push}, "test")
-    first_order = poise.run(scenario, AttitudeController(ATTITUDE_PITCH, replace(ATTITUDE_ROLL, return_time_s=None)))
     assert ATTITUDE_ROLL.return_time_s is not None
-    assert not (shipped.result.fell or theirs.result.fell or first_order.result.fell)
-    standing_still = theirs.metrics["com_settling_time_s"]
-    assert shipped.metrics["com_settling_time_s"] <= standing_still + SETTLING_TOLERANCE_S
-    assert first_order.metrics["com_settling_time_s"] > standing_still + SETTLING_TOLERANCE_S
+    first_order = AttitudeController(ATTITUDE_PITCH, replace(ATTITUDE_ROLL, return_time_s=None))
+    _settles_in_time_and_undone_later("attitude", first_order, {"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0,
+                                                                "body": "neck", "direction_deg": 90.0})
 
 
-@pytest.mark.parametrize(("robot", "peak_n"), [("coman", 300.0), ("g1", 350.0)], ids=["coman-300N", "g1-350N"])
+@pytest.mark.parametrize(("robot", "peak_n"), [pytest.param("coman", 300.0, id="coman-300N"),
+                                               pytest.param("g1", 350.0, id="g1-350N", marks=needs_g1)])
 def test_nis_free_body_roll_settles_a_sideways_pelvis_push_no_slower_than_standing_still(robot: str,
                                                                                          peak_n: float) -> None:
     """0.1 s to the left at the pelvis (COMAN 300 N, the G1 350 N; the standing posture stands both): NI's roll
     loop returning the trunk as a free body (shipped) settles the CoM no later than the open loop; along the
     first-order reference it settled later (measured, COMAN: 1.31, 1.47 and 1.39 s; the G1: 1.82, 2.59 and 2.08 s)."""
-    if robot == "g1":
-        try:
-            example_robot_data_dir("g1_description")
-        except RobotDataMissing:
-            pytest.skip("example-robot-data not installed: pip install 'poise[robots]'")
-    push = {"peak_n": peak_n, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 90.0}
-    shipped, theirs = (run(c, duration_s=4.0, robot=robot, push=push) for c in ("integrated-ni", "open-loop"))
-    scenario = build_scenario({"robot": robot, "controller": "integrated-ni", "duration_s": 4.0, "push": push}, "test")
-    first_order = poise.run(scenario, IntegratedNoCompensation(roll=replace(INTEGRATED_ROLL, return_time_s=None)))
     assert INTEGRATED_ROLL.return_time_s is not None
-    assert not (shipped.result.fell or theirs.result.fell or first_order.result.fell)
-    standing_still = theirs.metrics["com_settling_time_s"]
-    assert shipped.metrics["com_settling_time_s"] <= standing_still + SETTLING_TOLERANCE_S
-    assert first_order.metrics["com_settling_time_s"] > standing_still + SETTLING_TOLERANCE_S
+    first_order = IntegratedNoCompensation(roll=replace(INTEGRATED_ROLL, return_time_s=None))
+    push = {"peak_n": peak_n, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 90.0}
+    _settles_in_time_and_undone_later("integrated-ni", first_order, push, robot=robot)
 
 
 @pytest.mark.parametrize("push", [{"peak_n": 60.0, "duration_s": 0.1, "at_s": 1.0, "body": "neck", "direction_deg": 90.0},
