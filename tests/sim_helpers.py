@@ -1,5 +1,5 @@
-"""Shared helpers of the simulation tests: one place that runs a scenario, one that gives COMAN's RobotInfo,
-one that builds a RobotState of COMAN standing, and the mark of the tests that need the Unitree G1."""
+"""Shared helpers of the simulation tests: one place that runs a scenario, one that gives COMAN's model, one its
+RobotInfo, one that builds a RobotState of COMAN standing, and the mark of the tests that need the Unitree G1."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ import pytest
 from poise.config import build_scenario
 from poise.loop import RunOutcome
 from poise.robot.info import standing_info
+from poise.robot.model import RobotModel
 from poise.robot.registry import load_robot
 from poise.robot.robot_data import RobotDataMissing, example_robot_data_dir
 from poise.types import RobotInfo, RobotState
@@ -28,6 +29,14 @@ def _g1_installed() -> bool:
 
 #: Skips a test of the Unitree G1 where its model is not installed.
 needs_g1 = pytest.mark.skipif(not _g1_installed(), reason="example-robot-data not installed: pip install 'poise[robots]'")
+
+
+@lru_cache(maxsize=1)
+def coman_model() -> RobotModel:
+    """COMAN's model as its spec compiles it (the controller's; the simulated one adds only the run's extras),
+    shared: make MjData of it, do not change it."""
+    spec = load_robot("coman")
+    return RobotModel(spec, spec.compile())
 
 
 @lru_cache(maxsize=None)

@@ -146,7 +146,9 @@ def test_a_registered_stabilizer_runs_by_name_with_its_metrics() -> None:
     try:
         assert poise.register_controller(HoldStill) is HoldStill
         assert poise.register_controller(HoldStill) is HoldStill  # again: no-op
-        outcome = poise.run(poise.Scenario(controller="test-hold-still", duration_s=1.0, push=PAPER_PUSH))
+        # 60 N: the standing posture survives it (the paper's 180 N topples it, 1.06 s after the push)
+        outcome = poise.run(poise.Scenario(controller="test-hold-still", duration_s=1.0,
+                                           push=dict(PAPER_PUSH, peak_n=60.0)))
         assert not outcome.metrics["fell"] and outcome.metrics["com_dev_max_m"] > 0.0
         with pytest.raises(poise.ConfigError, match="taken by HoldStill"):
             poise.register_controller(type("Other", (HoldStill,), {}))

@@ -2,22 +2,14 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import mujoco
 import numpy as np
 
 from poise.robot.ik import LegIK
-from poise.robot.registry import load_robot
 from poise.types import BodyReference
 from poise.robot.info import robot_info
 from poise.robot.model import RobotModel
-
-
-@lru_cache(maxsize=1)
-def coman() -> RobotModel:
-    """COMAN's controller model."""
-    return RobotModel(load_robot("coman"), load_robot("coman").compile())
+from sim_helpers import coman_model
 
 
 def com_after(robot: RobotModel, pelvis_offset: np.ndarray) -> np.ndarray:
@@ -37,7 +29,7 @@ def test_a_pelvis_step_over_kappa_moves_the_com_by_that_step() -> None:
     """Asking for a 2 cm CoM step forward and 1 cm to the left: the pelvis moves by the steps over κ, and the
     whole-body CoM lands within 2 % of the step (the legs' share is not quite linear over 2 cm); with the
     pelvis moved one for one it fell 25 % (5 mm) short."""
-    robot = coman()
+    robot = coman_model()
     info = robot_info(robot, 0.005)
     start = com_after(robot, np.zeros(3))
     step = np.array([0.02, 0.01])
@@ -49,6 +41,6 @@ def test_a_pelvis_step_over_kappa_moves_the_com_by_that_step() -> None:
 
 def test_kappa_sits_between_the_three_mass_model_and_one() -> None:
     """The legs follow the hips in part: (U_B + L_B)/m < κ < 1 on both axes (0.71 < 0.75 < 1 on COMAN)."""
-    info = robot_info(coman(), 0.005)
+    info = robot_info(coman_model(), 0.005)
     three_mass = (info.upper_body_mass_kg + info.leg_mass_kg) / info.mass_kg
     assert np.all(info.com_per_pelvis > three_mass) and np.all(info.com_per_pelvis < 1.0)

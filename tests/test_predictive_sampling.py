@@ -68,11 +68,12 @@ def test_it_survives_a_push_the_open_loop_survives(pushed: RunOutcome) -> None:
 
 
 def test_two_runs_are_bit_identical_whatever_the_thread_count(pushed: RunOutcome) -> None:
-    """The pushed run again, its rollouts on the calling thread instead of two, cut short after the push (0.7 s):
-    every log channel but the wall-clock ones is the first run's, row for row."""
+    """The pushed run again, its rollouts on the calling thread instead of two, cut short after the push (0.7 s, and
+    on until it is at rest on its feet, :mod:`poise.sim.falls`: 188 periods, measured): every log channel but the
+    wall-clock ones is the first run's, row for row."""
     again = poise.run(poise.Scenario(controller="predictive-sampling", duration_s=0.7, push=PUSH), controller=planner(0))
     rows = len(again.log["time_s"])
-    assert rows == 140 and set(again.log) == set(CHANNELS)
+    assert rows == 188 and set(again.log) == set(CHANNELS)
     for name in set(CHANNELS) - TIMING_CHANNELS:
         np.testing.assert_array_equal(again.log[name], pushed.log[name][:rows], err_msg=name)
 

@@ -20,7 +20,7 @@ import yaml
 from poise.config import Scenario
 from poise.experiments.metrics import TIMING_METRICS
 from poise.experiments.columns import scenario_from_row
-from poise.experiments.sweep import DB_NAME, load_sweep, main, plan_sweep, run_sweep
+from poise.experiments.sweep import DB_NAME, SWEEPS, SweepError, load_sweep, main, plan_sweep, run_sweep, sweep_file
 from poise.experiments.sweep.figures import study_figures
 
 SWEEP_CLI = [sys.executable, "-m", "poise.experiments.sweep"]
@@ -227,6 +227,20 @@ def test_killed_sweep_resumes_to_every_run_once(tmp_path: Path) -> None:
     total, distinct = connection.execute("SELECT count(*), count(DISTINCT run_id) FROM runs").fetchone()
     connection.close()
     assert total == distinct == 16
+
+
+def test_a_shipped_name_beside_its_own_out_folder_is_the_shipped_sweep(tmp_path: Path,
+                                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    """`poise sweep tiny --out tiny`, then again with --resume from the same folder: the directory 'tiny' is no
+    sweep file, the name still means the shipped sweep (it read 'cannot read: Is a directory')."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "tiny").mkdir()
+    assert sweep_file("tiny") == Path(str(SWEEPS / "tiny.yaml"))
+    (tmp_path / "own").write_text("controller: zmp\n")
+    assert sweep_file("own") == Path("own")  # a file of that name is the user's
+    (tmp_path / "results").mkdir()
+    with pytest.raises(SweepError, match="results: a directory, not a sweep file, nor a shipped sweep"):
+        sweep_file("results")
 
 
 def test_malformed_sweep_file_is_one_line_exit_2_and_writes_nothing(tmp_path: Path) -> None:

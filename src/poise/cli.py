@@ -356,7 +356,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--controller", help="controller name (default: open-loop)")
     run.add_argument("--push", metavar="PEAK_N,DURATION_S[,shape=half-sine|constant][,body=NAME][,at=T_S][,direction=DEG]")
     run.add_argument("--ball", metavar="MASS_KG,SPEED_M_S[,at=T_S][,direction=DEG][,body=NAME]")
-    run.add_argument("--duration", type=float, help="simulated time in seconds (default: 5)")
+    run.add_argument("--duration", type=float, help="simulated time in seconds (default: 5; a robot not at rest on"
+                                                    " its feet then goes on until it is, or falls)")
     run.add_argument("--actuation", choices=("series-elastic", "stiff"),
                      help="the robot's own servos (default) or stiff position servos, the paper's assumption")
     run.add_argument("--seed", type=int, help="random seed (default: 0)")

@@ -164,7 +164,9 @@ class Scenario(StrictModel):
     robot: str = Field(default="coman", description="a built-in robot's name or a robot spec file's path;"
                                                     " stored as the file's absolute path")
     controller: str = "open-loop"
-    duration_s: Real = Field(default=5.0, gt=0, le=600, description="simulated time (s)")
+    duration_s: Real = Field(default=5.0, gt=0, le=600,
+                             description="simulated time (s); a robot not at rest on its feet then goes on until it"
+                                         " is, or falls (poise.sim.falls.FallLimits.rest_wait_s)")
     physics_dt_s: Real = Field(default=0.001, gt=0, le=0.005, description="physics time step (s)")
     control_dt_s: Real = Field(default=0.005, gt=0, le=0.05, description="control period (s)")
     push: PushConfig | None = None

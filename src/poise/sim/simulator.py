@@ -137,7 +137,8 @@ class Simulator:
 
     ``reset()`` returns the first readings; ``step(targets)`` applies one
     control period's joint targets and returns the next readings; ``done``
-    says when the run is over (its duration reached, or the robot fell);
+    says when the run is over (its duration reached with the robot at rest on
+    its feet, or the robot fell: :mod:`poise.sim.falls`);
     ``result()`` and ``metrics()`` give the log and its metrics::
 
         sim = Simulator(scenario)
@@ -194,9 +195,11 @@ class Simulator:
                                     lambda: ServoCommand(nominal).targets(nominal.stand_qpos))
         self._guard = self._target_guard(data)
         self._probe = TruthProbe(sim)
-        self._falls = FallClassifier(sim, self._probe, float(data.xpos[sim.pelvis][2]))
-        self._log = RunLog(self._ticks, sim.model.nu, sim.model.nq)
+        self._falls = FallClassifier(sim, self._probe, data)
+        self._rest_ticks = int(round(self._falls.limits.rest_wait_s / sc.control_dt_s))
+        self._log = RunLog(self._ticks + self._rest_ticks, sim.model.nu, sim.model.nq)
         self._tick = 0
+        self._at_rest = False  # checked once the duration is over
         self.fall_time_s: float | None = None
         self.fall_reason: str | None = None
         self._started = time.perf_counter()
@@ -205,8 +208,10 @@ class Simulator:
 
     @property
     def done(self) -> bool:
-        """Whether the run is over: its duration simulated, or the robot fallen."""
-        return self.data is not None and (self.fall_reason is not None or self._tick >= self._ticks)
+        """Whether the run is over: its duration simulated and the robot at rest on its feet, or fallen
+        (:class:`~poise.sim.falls.FallLimits`: a robot still on a sole's edge at the end goes on until it
+        comes to rest, or falls)."""
+        return self.data is not None and (self.fall_reason is not None or (self._tick >= self._ticks and self._at_rest))
 
     @property
     def time_s(self) -> float:
@@ -241,6 +246,11 @@ class Simulator:
                      self._guard.interventions > guarded_before, force)
         self._tick += 1
         self.fall_reason = self._falls.check(data, truth, contacts)
+        if self.fall_reason is None and self._tick >= self._ticks:
+            unrest = self._falls.unrest(data, truth, contacts)
+            self._at_rest = unrest is None
+            if unrest is not None and self._tick >= self._ticks + self._rest_ticks:
+                self.fall_reason = f"not at rest {self._falls.limits.rest_wait_s:g} s after the run's end: {unrest}"
         if self.fall_reason is not None:
             self.fall_time_s = now
         else:

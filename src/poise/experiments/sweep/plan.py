@@ -297,15 +297,17 @@ def _plan_grids(data: Mapping[str, object], source: str) -> SweepPlan:
 
 
 def sweep_file(name_or_path: str | Path) -> Path:
-    """A sweep file's path: an existing file, or the name of a shipped sweep (``robustness``)."""
+    """A sweep file's path: an existing file, or the name of a shipped sweep (``robustness``); a directory of
+    that name (a sweep's own ``--out``, run again with ``--resume``) is no sweep file."""
     path = Path(name_or_path)
-    if path.exists() or path.suffix or os.sep in str(name_or_path):
+    if path.is_file() or path.suffix or os.sep in str(name_or_path):
         return path
     shipped = Path(str(SWEEPS / f"{name_or_path}.yaml"))
     if shipped.exists():
         return shipped
     names = sorted(p.stem for p in Path(str(SWEEPS)).glob("*.yaml"))
-    raise SweepError(f"{name_or_path}: no such file, nor a shipped sweep (shipped: {', '.join(names)})")
+    what = "a directory, not a sweep file" if path.is_dir() else "no such file"
+    raise SweepError(f"{name_or_path}: {what}, nor a shipped sweep (shipped: {', '.join(names)})")
 
 
 def load_sweep(name_or_path: str | Path) -> SweepPlan:
