@@ -16,8 +16,8 @@ from sim_helpers import needs_g1, run
 import poise
 from poise.config import build_scenario
 from poise.control.base import Stabilizer
-from poise.control.attitude import ATTITUDE_PITCH, ATTITUDE_ROLL, AttitudeController
-from poise.control.integrated import INTEGRATED_ROLL, IntegratedNoCompensation
+from poise.control.attitude import ATTITUDE_PITCH, ATTITUDE_ROLL, TRUNK_PLAN, AttitudeController
+from poise.control.integrated import INTEGRATED_ROLL, Integrated, IntegratedNoCompensation
 from poise.control.zmp import ZMP_CONTROLLER, ZmpController
 from poise.experiments.no_harm import SETTLING_TOLERANCE_S
 
@@ -98,6 +98,21 @@ def test_the_g1s_trunk_does_not_roll_it_over_where_it_stands() -> None:
         assert not run(controller, duration_s=3.0, robot="g1", push=push).result.fell, controller
 
 
+@needs_g1
+def test_i_and_ni_stand_the_g1s_knife_edge_where_the_standing_posture_stands() -> None:
+    """The G1, 360 N for 0.1 s to the right at the pelvis (97 % of the feet-flat bound): the standing posture comes
+    to rest on its right sole's edge and comes back; I and NI stand too, their roll loops' plan relaxing in 1 s.
+    With the 0.1 s plan of the attitude controller's roll loop (TRUNK_PLAN) their trunks yielded, the CoM rested
+    5-10 mm further out, and I fell (measured; NI too)."""
+    push = {"peak_n": 360.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 270.0}
+    for controller in ("open-loop", "integrated", "integrated-ni"):
+        assert not run(controller, duration_s=4.0, robot="g1", push=push).result.fell, controller
+    assert INTEGRATED_ROLL.reference_time_constant_s > TRUNK_PLAN.reference_time_constant_s
+    yielding = Integrated(roll=replace(INTEGRATED_ROLL, reference_time_constant_s=TRUNK_PLAN.reference_time_constant_s))
+    scenario = build_scenario({"robot": "g1", "controller": "integrated", "duration_s": 4.0, "push": push}, "test")
+    assert poise.run(scenario, yielding).result.fell
+
+
 @pytest.mark.parametrize("controller", ["integrated", "zmp"])
 def test_the_papers_soft_push_is_held_with_the_ankles(controller: str) -> None:
     """73 N for 1 s at the pelvis (Fig. 4): the open loop falls; I and the ZMP controller hold it with the CoM
@@ -168,10 +183,13 @@ def test_the_attitude_controllers_free_body_roll_settles_a_sideways_push_no_slow
 def test_nis_free_body_roll_settles_a_sideways_pelvis_push_no_slower_than_standing_still(robot: str,
                                                                                          peak_n: float) -> None:
     """0.1 s to the left at the pelvis (COMAN 300 N, the G1 350 N; the standing posture stands both): NI's roll
-    loop returning the trunk as a free body (shipped) settles the CoM no later than the open loop; along the
-    first-order reference it settled later (measured, COMAN: 1.31, 1.47 and 1.39 s; the G1: 1.82, 2.59 and 2.08 s)."""
+    loop as shipped (returning the trunk as a free body, its plan relaxing in 1 s) settles the CoM no later than
+    the open loop; the loop it replaced (the first-order reference, the plan of 0.1 s) settled later (measured,
+    COMAN: 1.31, 1.47 and 1.39 s; the G1: 1.76, 2.60 and 2.08 s). On COMAN the free body does it (the first-order
+    reference with the 1 s plan: 1.47 s); on the G1 either does (2.07 s)."""
     assert INTEGRATED_ROLL.return_time_s is not None
-    first_order = IntegratedNoCompensation(roll=replace(INTEGRATED_ROLL, return_time_s=None))
+    first_order = IntegratedNoCompensation(roll=replace(INTEGRATED_ROLL, return_time_s=None,
+                                                        reference_time_constant_s=TRUNK_PLAN.reference_time_constant_s))
     push = {"peak_n": peak_n, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis", "direction_deg": 90.0}
     _settles_in_time_and_undone_later("integrated-ni", first_order, push, robot=robot)
 

@@ -144,8 +144,8 @@ class AttitudeParams:
 
 #: A torso plan (τ = 0.1 s, 0.1 rad anti-windup) and a 10 rad/s² acceleration bound: the roll loops'
 #: (:data:`ATTITUDE_ROLL`, :data:`poise.control.integrated.INTEGRATED_ROLL`, each returning as a free
-#: body) and, with the seed's first-order reference (:data:`FIRST_ORDER_ATTITUDE`), I's and NI's pitch
-#: loop's. Measured: the free-body reference in roll without this plan and bound let the Unitree G1's
+#: body; I's and NI's with a plan of 1 s) and, with the seed's first-order reference
+#: (:data:`FIRST_ORDER_ATTITUDE`), I's and NI's pitch loop's. Measured: the free-body reference in roll without this plan and bound let the Unitree G1's
 #: heavy trunk roll with a push at the neck and carry the CoM sideways (capacity 0.72 of the standing
 #: posture's); the first-order reference with them held it (1.05).
 TRUNK_PLAN = AttitudeParams(max_acceleration_rad_s2=10.0, reference_time_constant_s=0.1, max_lead_rad=0.1)

@@ -126,8 +126,23 @@ INTEGRATED_PITCH = replace(INTEGRATED_ATTITUDE, zmp_bound=True, side_release_m=N
 #: (I 180 → 210 N forward; NI 120 → 150 N on the backward diagonals) and down once (NI 285 → 255 N forward-right at
 #: the torso, the open loop's 255). With τ_r = 0.15 s the same counts, but NI's capacity on the G1's pelvis's
 #: backward diagonals fell 300 → 250 N. With stiff joints both settle as before (5 of 39 later each: sagittal).
+#:
+#: Its torso plan relaxes toward the measured roll in 1 s (``reference_time_constant_s``; :data:`TRUNK_PLAN`'s
+#: 0.1 s before), so the servos hold the trunk through a push's fast part as the standing posture does. Measured
+#: on the Unitree G1 (2026-12-25, the 2-vCPU machine): under 360 N for 0.1 s sideways at the pelvis (97 % of the
+#: feet-flat bound) the standing posture comes to rest on its outer sole's edge with the CoM 6 mm inside it and,
+#: pushed to the right, comes back; I and NI, their trunks yielding to the plan of 0.1 s, rested there with the CoM
+#: 5–10 mm further out and fell. With 1 s both stand it both ways (I settles in 2.0 s, NI in 2.6–2.9 s; the standing
+#: posture 2.8 s to the right, a fall to the left). I stood it with 0.3 s too, NI not with 0.3, 0.5 or 0.7 s (0.7 s
+#: one way); holding the standing roll outright (τ 100 s, no acceleration) stands it as well, as the ZMP controller
+#: does. On the no-harm grids (the open loop, I and NI, lab runs): no harm on COMAN's, the G1's or the stiff grid
+#: or in the edge studies; NI's CoM settles 0.055 s after the open loop's under 250 N on the pelvis's backward
+#: diagonals (1.39 against 1.34 s; 1.38 with 0.1 s), I's never; capacity: I's torso forward 225 → 255 N and NI's
+#: torso forward-right 255 → 285 N, I's neck forward 210 → 180 N (the open loop 150), NI's neck backward diagonals
+#: 150 → 120 N (the open loop's), I's sideways held 2 s at the neck 35 → 30 N (the open loop 25 on COMAN, 30 on
+#: the G1).
 INTEGRATED_ROLL = replace(TRUNK_PLAN, input_disturbance_hz=INTEGRATED_ATTITUDE.input_disturbance_hz, from_soles=True,
-                          return_time_s=0.3)
+                          return_time_s=0.3, reference_time_constant_s=1.0)
 
 
 class IntegratedNoCompensation(Stabilizer):
