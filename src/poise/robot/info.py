@@ -70,9 +70,7 @@ def robot_info(robot: RobotModel, ts: float) -> RobotInfo:
     com_legs = sum(data.subtree_com[b] * model.body_subtreemass[b] for b in leg_roots)
     upper_com = (com_total - com_legs) / upper_mass
     hip_centre = np.mean([data.xpos[b] for b in leg_roots], axis=0)
-    corners = np.concatenate([
-        data.site_xpos[f.sole_site] + f.sole_corners @ data.site_xmat[f.sole_site].reshape(3, 3).T for f in robot.feet
-    ])
+    corners = np.concatenate([f.sole_corners_in(data) for f in robot.feet])
     pitch, roll = torso_angles(data.xmat[robot.torso].reshape(3, 3))
     foot = robot.feet[0].spec
     return RobotInfo(

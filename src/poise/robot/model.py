@@ -48,6 +48,11 @@ class FootIndex:
         (x0, x1), (y0, y1) = self.spec.sole_x_m, self.spec.sole_y_m
         return np.array([[x0, y0, 0.0], [x1, y0, 0.0], [x1, y1, 0.0], [x0, y1, 0.0]])
 
+    def sole_corners_in(self, data: mujoco.MjData) -> FloatArray:
+        """(4, 3) the sole's corners in the world (m), the kinematics of ``data`` computed: p + R·c per corner c,
+        p and R the sole site's position and orientation."""
+        return data.site_xpos[self.sole_site] + self.sole_corners @ data.site_xmat[self.sole_site].reshape(3, 3).T
+
 
 class RobotModel:
     """A spec bound to a compiled MuJoCo model.

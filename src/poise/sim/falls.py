@@ -14,10 +14,10 @@ The robot has fallen when (checked each control period, from ground truth):
   both soles on the floor, each within ``rest_sole_tilt_deg`` of its standing
   orientation, and the capture point ξ = c + ċ/ω (ω = √(g/c_z), horizontal)
   inside the soles' polygon where they are now (a foot may have slid), so the
-  robot stops without tipping. A
-  robot balanced on a sole's edge is on a knife edge, not standing, and one
-  rocking across its flat soles toward an edge is on its way there: where the
-  run happens to end must not decide the outcome.
+  robot stops without tipping. A robot balanced on a sole's edge is on a
+  knife edge, not standing, and one rocking across its flat soles toward an
+  edge is on its way there: where the run happens to end must not decide the
+  outcome.
 
 A fall ends the run early and is reported, never raised.
 """
@@ -79,11 +79,8 @@ class FallClassifier:
         self.limits = limits or FallLimits()
         self.probe = probe
         self._soles = {f.sole_geom for f in robot.feet}
-        # (name, sole geom, sole site, the site's normal standing, the sole's corners in the site's frame, x-y):
-        # the site's z is the sole's normal (FootSpec)
-        self._feet = [(f.spec.name, f.sole_geom, f.sole_site,
-                       standing.site_xmat[f.sole_site].reshape(3, 3)[:, 2].copy(), f.sole_corners[:, :2])
-                      for f in robot.feet]
+        # (foot, its sole site's normal standing): the site's z is the sole's normal (FootSpec)
+        self._feet = [(f, standing.site_xmat[f.sole_site].reshape(3, 3)[:, 2].copy()) for f in robot.feet]
         self._rest_cos = math.cos(math.radians(self.limits.rest_sole_tilt_deg))
         standing_pelvis_height_m = float(standing.xpos[robot.pelvis][2])
         self._min_height = self.limits.min_pelvis_height_ratio * standing_pelvis_height_m
@@ -110,18 +107,17 @@ class FallClassifier:
         A sole's tilt is the angle between its normal now and standing (n · n₀ = cos tilt), so a sole that only
         turned about the vertical is still flat.
         """
-        touching, corners = {geom for _, geom in contacts}, []
-        for name, geom, site, standing_normal, sole_corners in self._feet:
-            if geom not in touching:
-                return f"{name} sole off the floor"
-            rotation = data.site_xmat[site].reshape(3, 3)
-            cos_tilt = float(rotation[:, 2] @ standing_normal)
+        touching = {geom for _, geom in contacts}
+        for foot, standing_normal in self._feet:
+            if foot.sole_geom not in touching:
+                return f"{foot.spec.name} sole off the floor"
+            cos_tilt = float(data.site_xmat[foot.sole_site].reshape(3, 3)[:, 2] @ standing_normal)
             if cos_tilt < self._rest_cos:
-                return f"{name} sole tipped {math.degrees(math.acos(max(cos_tilt, -1.0))):.1f} deg on an edge"
-            corners.append(data.site_xpos[site][:2] + sole_corners @ rotation[:2, :2].T)
+                return f"{foot.spec.name} sole tipped {math.degrees(math.acos(max(cos_tilt, -1.0))):.1f} deg on an edge"
+        corners = np.concatenate([foot.sole_corners_in(data)[:, :2] for foot, _ in self._feet])
         omega = pendulum_rate(float(truth.com_m[2]))
         capture = truth.com_m[:2] + truth.com_velocity_m_s[:2] / omega
-        outside = -signed_distance(capture, convex_hull(np.concatenate(corners)))
+        outside = -signed_distance(capture, convex_hull(corners))
         if outside > 0.0:
             return f"capture point {1000 * outside:.0f} mm outside the soles"
         return None
