@@ -68,7 +68,7 @@ s metres per newton: the ZMP reaches the sole's edge at (1 − n₁·K·κ) of t
 force that the same posture without the law holds. On COMAN (κ = 0.75,
 n₁ = 1.04) that is 0.92 of the open loop's held force forward and backward
 (K_x = 0.1) and 0.84 sideways (K_y = 0.2); measured at the pelvis, 2 s
-(docs/capacity/coman-held-pelvis-compliant.json): 0.92, 0.91 and 0.83. The
+(docs/capacity/coman-held-pelvis-compliant.json, 2026-12-25): 0.92, 0.91 and 0.82. The
 authors' gains make it yield by design; the no-harm study's held-push rows
 where it falls and the open loop stands are this.
 """
