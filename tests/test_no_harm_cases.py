@@ -113,6 +113,20 @@ def test_i_and_ni_stand_the_g1s_knife_edge_where_the_standing_posture_stands() -
     assert poise.run(scenario, yielding).result.fell
 
 
+def test_the_attitude_controller_eases_its_held_acceleration_at_the_toes_and_stands_where_the_posture_stands() -> None:
+    """COMAN, 370 N for 0.1 s forward at the pelvis (103 % of the feet-flat bound): the standing posture tips onto its
+    toes and comes back, and so does the attitude controller, its pitch loop easing at the toes' edge in 0.2 s the
+    acceleration its ZMP bound holds there. Held (the loop before 2026-12-25), the trunk was driven on, braked at
+    its bound to 33°, and carried the CoM over the toes: it fell (measured)."""
+    push = {"peak_n": 370.0, "duration_s": 0.1, "at_s": 1.0, "body": "pelvis"}
+    for controller in ("open-loop", "attitude"):
+        assert not run(controller, duration_s=4.0, push=push).result.fell, controller
+    assert ATTITUDE_PITCH.edge_release_time_s is not None
+    held = AttitudeController(replace(ATTITUDE_PITCH, edge_release_time_s=None), ATTITUDE_ROLL)
+    scenario = build_scenario({"controller": "attitude", "duration_s": 4.0, "push": push}, "test")
+    assert poise.run(scenario, held).result.fell
+
+
 @pytest.mark.parametrize("controller", ["integrated", "zmp"])
 def test_the_papers_soft_push_is_held_with_the_ankles(controller: str) -> None:
     """73 N for 1 s at the pelvis (Fig. 4): the open loop falls; I and the ZMP controller hold it with the CoM

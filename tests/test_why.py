@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import poise
 from poise.config import build_scenario
+from poise.control.attitude import ATTITUDE_PITCH, ATTITUDE_ROLL, AttitudeController
 from poise.control.zmp import ZMP_CONTROLLER, ZmpController
 from poise.experiments.why import ball_transfer, fall_story, late_rocking, rocking_share, why
 from sim_helpers import PAPER_PUSH, run
@@ -56,9 +57,14 @@ def test_late_rocking_tells_rocking_feet_from_still_ones() -> None:
 
 
 def test_a_fall_the_landing_left_too_little_energy_for_names_the_joints_energy() -> None:
-    """The stiff attitude controller after the paper's push: the landing on its soles leaves less than tipping over
-    the heels costs, yet it goes over them; the story says how much its joints put back in."""
-    outcome = run("attitude", 4.0, actuation="stiff", push={**PAPER_PUSH, "body": "neck"})
+    """The stiff attitude controller after the paper's push, its pitch loop holding its acceleration at a ZMP edge
+    (the shipped loop's before 2026-12-25, which eases it and now falls on the rebound, as the open loop does): the
+    landing on its soles leaves less than tipping over the heels costs, yet it goes over them, the trunk driven at
+    the edges; the story says how much its joints put back in."""
+    held = AttitudeController(replace(ATTITUDE_PITCH, edge_release_time_s=None), ATTITUDE_ROLL)
+    scenario = build_scenario({"controller": "attitude", "duration_s": 4.0, "actuation": "stiff",
+                               "push": {**PAPER_PUSH, "body": "neck"}}, "test")
+    outcome = poise.run(scenario, held)
     assert outcome.result.fell
     story = fall_story(outcome)
     left, barrier, raised = (float(x) for x in re.search(

@@ -200,7 +200,8 @@ FIRST_ORDER_ATTITUDE = replace(TRUNK_PLAN, return_time_s=None, alpha=0.995)
 #: stood at 30°): not shipped. I's and NI's loop instead eases a held acceleration toward zero at an edge
 #: (``edge_release_time_s``, :data:`poise.control.integrated.INTEGRATED_PITCH`); in this loop that easing (0.1 s)
 #: fell under 200 N forward at the G1's pelvis, which the standing posture stands, and settled 47 of COMAN's 104
-#: half-sine pushes later than the standing posture (45 held), so this loop holds (measured 2026-12-22). For this
+#: half-sine pushes later than the standing posture (45 held), so this loop held (measured 2026-12-22; it eases in
+#: 0.2 s since 2026-12-25, below). For this
 #: loop the single-support release left COMAN's, the G1's and the stiff no-harm grids' outcomes and settling
 #: counts, and every study's outcomes, as they were.
 #:
@@ -242,8 +243,20 @@ FIRST_ORDER_ATTITUDE = replace(TRUNK_PLAN, return_time_s=None, alpha=0.995)
 #: times, 0.3 s six. With I's feed-forward and 2 Hz estimate and 0.3 s it stood them too, but settled 300 N
 #: sideways at the pelvis in 2.46 s (the standing posture 1.39 s). A move penalty (λ 0.01–1) settles the small
 #: pushes "sooner" by not returning: 60 N sideways at the neck leaves the trunk leaned 3°.
+#:
+#: At an edge the pitch loop eases a held acceleration toward zero in 0.2 s (``edge_release_time_s``; I's and NI's
+#: loop in 0.1 s). Measured on COMAN (2026-12-25, the 2-vCPU machine), 370 N for 0.1 s forward at the pelvis
+#: (103 % of the feet-flat bound; the standing posture tips 7.9° onto its toes and comes back): held, the
+#: +6.4 rad/s² that returned the trunk lagging 1.1° behind at the push's onset stayed on for 0.12 s while the ZMP
+#: sat at the toes, the trunk rebounded forward, and braking it at the 20 rad/s² bound let it reach 33° and carry
+#: the CoM over the toes; eased in 0.2 s it stands (the trunk at 42°, the CoM settled in 1.84 s). Lab grids (the
+#: open loop and this loop on the three no-harm grids and both edge studies): no harm anywhere (the 370 N one
+#: gone), later than the standing posture 0 of COMAN's 104 and 2 of the G1's 54 as before, 4 of the stiff
+#: joints' 39 (6), grid capacity with stiff joints forward at the neck 120 → 150 N. Eased in 0.1 s it stood
+#: 370 N too, but the trunk reached 43.8° (the fall limit is 45°) under 200 N forward at the G1's pelvis (25.5°
+#: with 0.2 s); 0.3 s stands both (40° and 35°). With stiff joints, under the paper's push, it still falls.
 ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, zmp_bound=True,
-                         input_disturbance_release_hz=1.0)
+                         input_disturbance_release_hz=1.0, edge_release_time_s=0.2)
 ATTITUDE_ROLL = replace(TRUNK_PLAN, from_soles=True, feed_forward=False, input_disturbance_hz=None, return_time_s=0.1)
 
 
