@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import replace
 
@@ -10,6 +11,7 @@ from poise.config import build_scenario
 from poise.control.attitude import ATTITUDE_PITCH, ATTITUDE_ROLL, AttitudeController
 from poise.control.zmp import ZMP_CONTROLLER, ZmpController
 from poise.experiments.why import ball_transfer, fall_story, late_rocking, rocking_share, why
+from poise.physics import inelastic_landing_share
 from sim_helpers import PAPER_PUSH, run
 
 
@@ -21,6 +23,24 @@ def test_the_stiff_open_loop_rocks_onto_its_toes_and_keeps_too_much_energy_for_i
     assert story.startswith("fell backward") and "forward first" in story
     left, barrier = (float(x) for x in re.search(r"left ([\d.]+) J, against the ([\d.]+) J", story).groups())
     assert left > barrier > 1.0  # what the heel impact left is more than tipping over the heel costs
+    share, brought, kept = (float(x) for x in re.search(
+        r"keeps (\d+) % of the ([\d.]+) J it brings, ([\d.]+) J", story).groups())
+    # The simulated landing is no bouncier than a rigid body's plastic impact (what it left is at most what that
+    # keeps, 3.13 J against 3.18 J measured), and even that keeps more than the heels' barrier: no contact model
+    # of rigid soles stands this rigid posture, which a landing as lossy as possible still tips over.
+    assert 50 < share < 100 and left <= kept + 0.02 and kept > barrier
+
+
+def test_the_inelastic_landing_is_the_rocking_blocks_impact() -> None:
+    """A uniform block of width 2b and height 2z landing on its other edge keeps (1 − 3/2·sin²α)² of its kinetic
+    energy, sin α = b/√(b² + z²) (the rocking block's coefficient of restitution); landing on the edge it turns
+    about it keeps all of it."""
+    mass, half_width, half_height = 3.0, 0.1, 0.4
+    inertia = mass * (half_width ** 2 + half_height ** 2) / 3.0  # (w² + h²)/12 of the full 2b × 2z block
+    sin_squared = half_width ** 2 / (half_width ** 2 + half_height ** 2)
+    assert math.isclose(inelastic_landing_share(inertia, mass, half_height, half_width, half_width),
+                        (1.0 - 1.5 * sin_squared) ** 2, rel_tol=1e-12)
+    assert math.isclose(inelastic_landing_share(inertia, mass, half_height, 0.0, 0.0), 1.0)
 
 
 def test_rocking_share_is_the_soles_tilt_of_a_robot_that_stands() -> None:

@@ -19,6 +19,11 @@ with the ZMP held at the polygon's edge, a distance d ahead of the CoM,
   the ramp's early part, while the ZMP is already ahead of the force's
   offset, sends ξ back; the delay lets it run forward.
 
+A rigid body rocking on one edge of its feet that lands on the other keeps a
+share of its kinetic energy fixed by its inertia and the feet's geometry
+(:func:`inelastic_landing_share`): what tipping over that edge then costs,
+m·g·(√(z² + d²) − z), it either still has or not.
+
 reference/coman/push-bounds.md works these out for COMAN.
 """
 
@@ -120,3 +125,26 @@ def held_force_onset_bound_n(mass_kg: float, com_height_m: float, edge_distance_
     ramp_gain = omega_t / -math.expm1(-omega_t) if omega_t > 0.0 else 1.0
     onset = held_force_bound_n(mass_kg, edge_distance_m, push_height_m) * math.exp(-omega * delay_s) * ramp_gain
     return min(onset, held_force_bound_n(mass_kg, edge_distance_m + opposite_edge_m, push_height_m))
+
+
+def inelastic_landing_share(inertia_kg_m2: float, mass_kg: float, com_height_m: float, pivot_m: float,
+                            landing_m: float) -> float:
+    """The share of its kinetic energy a rigid body keeps when, rocking about one edge of its feet, it lands on the
+    opposite edge without bouncing or slipping (a rocking block's impact).
+
+    The body turns at ω about the pivot edge, a distance a = ``pivot_m`` ahead of the CoM's ground projection, and
+    lands on the edge b = ``landing_m`` behind it, the CoM z = ``com_height_m`` above both. The impulse acts at the
+    landing edge, so the angular momentum about that edge is kept: with r₁ = (−a, z) and r₂ = (b, z) from the
+    edges to the CoM, (I_c + m·r₂·r₁)·ω⁻ = (I_c + m·|r₂|²)·ω⁺, and the kinetic energy keeps
+
+    .. math::
+
+        \\frac{(I_c + m(z^2 - a b))^2}{(I_c + m(z^2 + a^2))\\,(I_c + m(z^2 + b^2))}
+
+    of itself, I_c the body's moment of inertia about its CoM for the axis of the rocking (kg·m²). A plastic
+    impact loses the most a rigid body's landing can; a bounce keeps more.
+    """
+    lever = inertia_kg_m2 + mass_kg * (com_height_m ** 2 - pivot_m * landing_m)
+    about_pivot = inertia_kg_m2 + mass_kg * (com_height_m ** 2 + pivot_m ** 2)
+    about_landing = inertia_kg_m2 + mass_kg * (com_height_m ** 2 + landing_m ** 2)
+    return lever * lever / (about_pivot * about_landing)

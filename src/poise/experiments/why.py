@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from poise.experiments.capacity import SupportGeometry, support_geometry
 from poise.experiments.metrics import contact_onset_s
 from poise.experiments.run import RunOutcome
-from poise.physics import GRAVITY_M_S2
+from poise.physics import GRAVITY_M_S2, inelastic_landing_share
 from poise.sim.simulator import build_models
 
 FloatArray = NDArray[np.float64]
@@ -69,9 +69,29 @@ def _energies(outcome: RunOutcome) -> tuple[FloatArray, FloatArray]:
     return time_s[1:-1], energy - energy[0]
 
 
+def _inertia_about_com(model: mujoco.MjModel, qpos: FloatArray, direction_deg: float) -> tuple[float, float]:
+    """(I (kg·m²), m (kg)): the whole body's moment of inertia about its CoM for the horizontal axis across
+    ``direction_deg`` (the axis it rocks about under a push that way), and its mass, in configuration ``qpos``:
+    I = uᵀ·Σᵢ (Rᵢ Iᵢ Rᵢᵀ + mᵢ (|rᵢ|² E − rᵢ rᵢᵀ))·u, rᵢ from the CoM to body i's."""
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    mujoco.mj_forward(model, data)
+    com = data.subtree_com[0]
+    inertia = np.zeros((3, 3))
+    for body in range(1, model.nbody):
+        rotation, offset = data.ximat[body].reshape(3, 3), data.xipos[body] - com
+        inertia += (rotation @ np.diag(model.body_inertia[body]) @ rotation.T
+                    + model.body_mass[body] * (offset @ offset * np.eye(3) - np.outer(offset, offset)))
+    angle = math.radians(direction_deg)
+    axis = np.array([-math.sin(angle), math.cos(angle), 0.0])
+    return float(axis @ inertia @ axis), float(model.body_mass[1:].sum())
+
+
 def rebound_energy(outcome: RunOutcome) -> str:
     """The rocking's energy: above standing at its first turn, what the landing on the other edge took, and
-    what tipping over that edge costs from standing, m·g·(√(z² + d²) − z), d from the CoM to that edge."""
+    what tipping over that edge costs from standing, m·g·(√(z² + d²) − z), d from the CoM to that edge; and what
+    a rigid body landing there without a bounce keeps of what it brings (:func:`inelastic_landing_share`, the
+    energy 10 ms before the torso passes upright), so whether any landing of a rigid posture could stop it."""
     log, scenario, info = outcome.result.log, outcome.result.scenario, outcome.result.info
     time_s, energy = _energies(outcome)
     after = _after_onset(outcome)
@@ -90,9 +110,14 @@ def rebound_energy(outcome: RunOutcome) -> str:
     lost = energy[first] - energy[settled]
     way_back = (f"the way back and the landing on its soles took {lost:.2f} J" if lost >= 0.0 else
                 f"on the way back its motors added {-lost:.2f} J")
+    before = max(landing - int(round(0.01 / scenario.control_dt_s)), first)
+    inertia, mass = _inertia_about_com(build_models(scenario)[0].model, log["qpos"][before + 1],
+                                       scenario.disturbance_direction_deg)
+    share = inelastic_landing_share(inertia, mass, z, geometry.reach_m(away + 180.0), d)
     story = (f"at its first turn it had {energy[first]:.2f} J above standing; {way_back} and left "
              f"{energy[settled]:.2f} J, against the {barrier:.2f} J that tips it over the other edge, "
-             f"{100 * d:.0f} cm from the CoM")
+             f"{100 * d:.0f} cm from the CoM; a rigid body landing there without a bounce keeps "
+             f"{100 * share:.0f} % of the {energy[before]:.2f} J it brings, {share * energy[before]:.2f} J")
     if energy[settled] < barrier:  # it went over all the same: its joints put the rest in
         peak = settled + int(np.argmax(energy[settled:]))
         story += f"; then its joints raised the energy to {energy[peak]:.2f} J by {time_s[peak]:.2f} s"
