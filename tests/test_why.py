@@ -6,12 +6,17 @@ import math
 import re
 from dataclasses import replace
 
+import mujoco
+import numpy as np
+import pytest
+
 import poise
 from poise.config import build_scenario
 from poise.control.attitude import ATTITUDE_PITCH, ATTITUDE_ROLL, AttitudeController
 from poise.control.zmp import ZMP_CONTROLLER, ZmpController
 from poise.experiments.why import ball_transfer, fall_story, late_rocking, rocking_share, why
 from poise.physics import inelastic_landing_share
+from poise.sim.simulator import build_models
 from sim_helpers import PAPER_PUSH, run
 
 
@@ -25,10 +30,19 @@ def test_the_stiff_open_loop_rocks_onto_its_toes_and_keeps_too_much_energy_for_i
     assert left > barrier > 1.0  # what the heel impact left is more than tipping over the heel costs
     share, brought, kept = (float(x) for x in re.search(
         r"keeps (\d+) % of the ([\d.]+) J it brings, ([\d.]+) J", story).groups())
+    # The share from COMAN's inertia about its CoM in pitch as MuJoCo's composite inertias give it (cinert, at the
+    # standing pose), the toe 13 cm ahead of the CoM and the heel 7 cm behind it, 0.49 m below it.
+    model = build_models(outcome.result.scenario)[0].model
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    robot = np.flatnonzero(model.body_rootid == model.jnt_bodyid[0])
+    info = outcome.result.info
+    expected = inelastic_landing_share(float(data.cinert[robot, 1].sum()), info.mass_kg, info.com_height_m, 0.13, 0.07)
+    assert abs(share - 100 * expected) < 0.6 and abs(kept - expected * brought) < 0.02
     # The simulated landing is no bouncier than a rigid body's plastic impact (what it left is at most what that
     # keeps, 3.13 J against 3.18 J measured), and even that keeps more than the heels' barrier: no contact model
     # of rigid soles stands this rigid posture, which a landing as lossy as possible still tips over.
-    assert 50 < share < 100 and left <= kept + 0.02 and kept > barrier
+    assert left <= kept + 0.02 and kept > barrier
 
 
 def test_the_inelastic_landing_is_the_rocking_blocks_impact() -> None:
@@ -40,7 +54,23 @@ def test_the_inelastic_landing_is_the_rocking_blocks_impact() -> None:
     sin_squared = half_width ** 2 / (half_width ** 2 + half_height ** 2)
     assert math.isclose(inelastic_landing_share(inertia, mass, half_height, half_width, half_width),
                         (1.0 - 1.5 * sin_squared) ** 2, rel_tol=1e-12)
-    assert math.isclose(inelastic_landing_share(inertia, mass, half_height, 0.0, 0.0), 1.0)
+
+
+def test_the_inelastic_landing_keeps_the_angular_momentum_about_the_landing_edge() -> None:
+    """Uneven feet (toe a ahead of the CoM, heel b behind): the energy kept equals what conserving the angular
+    momentum about the heel gives, computed with vectors; a body too low and wide to turn on about it is refused."""
+    mass, inertia, height, toe, heel = 31.0, 2.2, 0.5, 0.13, 0.07
+    omega = np.array([0.0, -1.0, 0.0])  # rad/s, turning back about the toe's edge (y across the push)
+    com = np.array([0.0, 0.0, height])
+    velocity = np.cross(omega, com - np.array([toe, 0.0, 0.0]))  # the CoM's, about the toe
+    momentum = inertia * omega + mass * np.cross(com - np.array([-heel, 0.0, 0.0]), velocity)  # about the heel
+    omega_after = momentum[1] / (inertia + mass * (height ** 2 + heel ** 2))
+    energy_before = 0.5 * (inertia + mass * (height ** 2 + toe ** 2)) * omega[1] ** 2
+    energy_after = 0.5 * (inertia + mass * (height ** 2 + heel ** 2)) * omega_after ** 2
+    assert math.isclose(inelastic_landing_share(inertia, mass, height, toe, heel), energy_after / energy_before,
+                        rel_tol=1e-12)
+    with pytest.raises(ValueError, match="does not turn on"):
+        inelastic_landing_share(0.01, mass, 0.05, 0.3, 0.3)
 
 
 def test_rocking_share_is_the_soles_tilt_of_a_robot_that_stands() -> None:
@@ -78,9 +108,9 @@ def test_late_rocking_tells_rocking_feet_from_still_ones() -> None:
 
 def test_a_fall_the_landing_left_too_little_energy_for_names_the_joints_energy() -> None:
     """The stiff attitude controller after the paper's push, its pitch loop holding its acceleration at a ZMP edge
-    (the shipped loop's before 2026-12-25, which eases it and now falls on the rebound, as the open loop does): the
-    landing on its soles leaves less than tipping over the heels costs, yet it goes over them, the trunk driven at
-    the edges; the story says how much its joints put back in."""
+    as it did before 2026-12-25: the landing on its soles leaves less than tipping over the heels costs, yet it
+    goes over them, its trunk driven at the edges; the story says how much its joints put back in. (The shipped
+    loop eases that acceleration and falls on the rebound as the open loop does.)"""
     held = AttitudeController(replace(ATTITUDE_PITCH, edge_release_time_s=None), ATTITUDE_ROLL)
     scenario = build_scenario({"controller": "attitude", "duration_s": 4.0, "actuation": "stiff",
                                "push": {**PAPER_PUSH, "body": "neck"}}, "test")

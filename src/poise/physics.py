@@ -141,10 +141,19 @@ def inelastic_landing_share(inertia_kg_m2: float, mass_kg: float, com_height_m: 
 
         \\frac{(I_c + m(z^2 - a b))^2}{(I_c + m(z^2 + a^2))\\,(I_c + m(z^2 + b^2))}
 
-    of itself, I_c the body's moment of inertia about its CoM for the axis of the rocking (kg·m²). A plastic
-    impact loses the most a rigid body's landing can; a bounce keeps more.
+    of itself, I_c the body's moment of inertia about its CoM for the axis of the rocking (kg·m²); symmetric in a and
+    b. A plastic impact loses the most a rigid body's landing can: the floor's impulses act upward at or ahead of
+    the landing edge (and friction at the floor's height), so none lowers the angular momentum about that edge, and
+    keeping all of it, with no rebound, is the least kinetic energy left; a bounce keeps more. Valid while
+    I_c + m(z² − ab) > 0, for a body tall for its feet: a low, wide one does not go on turning about the landing
+    edge.
+
+    Raises:
+        ValueError: the body would not go on turning about the landing edge.
     """
     lever = inertia_kg_m2 + mass_kg * (com_height_m ** 2 - pivot_m * landing_m)
+    if not lever > 0.0:
+        raise ValueError(f"a body with I_c + m(z² − ab) = {lever!r} kg·m² does not turn on about its landing edge")
     about_pivot = inertia_kg_m2 + mass_kg * (com_height_m ** 2 + pivot_m ** 2)
     about_landing = inertia_kg_m2 + mass_kg * (com_height_m ** 2 + landing_m ** 2)
     return lever * lever / (about_pivot * about_landing)

@@ -201,7 +201,7 @@ FIRST_ORDER_ATTITUDE = replace(TRUNK_PLAN, return_time_s=None, alpha=0.995)
 #: (``edge_release_time_s``, :data:`poise.control.integrated.INTEGRATED_PITCH`); in this loop that easing (0.1 s)
 #: fell under 200 N forward at the G1's pelvis, which the standing posture stands, and settled 47 of COMAN's 104
 #: half-sine pushes later than the standing posture (45 held), so this loop held (measured 2026-12-22; it eases in
-#: 0.2 s since 2026-12-25, below). For this
+#: 0.2 s since 2026-12-25, below; on that day's code 0.1 s stood the G1's 200 N, its trunk at 43.8°). For this
 #: loop the single-support release left COMAN's, the G1's and the stiff no-harm grids' outcomes and settling
 #: counts, and every study's outcomes, as they were.
 #:
@@ -250,8 +250,8 @@ FIRST_ORDER_ATTITUDE = replace(TRUNK_PLAN, return_time_s=None, alpha=0.995)
 #: +6.4 rad/s² that returned the trunk lagging 1.1° behind at the push's onset stayed on for 0.12 s while the ZMP
 #: sat at the toes, the trunk rebounded forward, and braking it at the 20 rad/s² bound let it reach 33° and carry
 #: the CoM over the toes; eased in 0.2 s it stands (the trunk at 42°, the CoM settled in 1.84 s). Lab grids (the
-#: open loop and this loop on the three no-harm grids and both edge studies): no harm anywhere (the 370 N one
-#: gone), later than the standing posture 0 of COMAN's 104 and 2 of the G1's 54 as before, 4 of the stiff
+#: open loop and this loop on the three no-harm grids and both edge studies): no new harm (the 370 N one gone;
+#: the G1's 360 N to the right at the pelvis, a roll case, remains), later than the standing posture 0 of COMAN's 104 and 2 of the G1's 54 as before, 4 of the stiff
 #: joints' 39 (6), grid capacity with stiff joints forward at the neck 120 → 150 N. Eased in 0.1 s it stood
 #: 370 N too, but the trunk reached 43.8° (the fall limit is 45°) under 200 N forward at the G1's pelvis (25.5°
 #: with 0.2 s); 0.3 s stands both (40° and 35°). With stiff joints, under the paper's push, it still falls.

@@ -52,10 +52,19 @@ def fall_story(outcome: RunOutcome) -> str:
     return story
 
 
-def _energies(outcome: RunOutcome) -> tuple[FloatArray, FloatArray]:
-    """(time (s), mechanical energy above the first sample's (J)) from the logged configurations."""
+#: How long before the torso passes upright the energy a landing brings is read (s): the soles are flat then, so
+#: it is nearly all kinetic, and the heel has not yet struck (measured on the stiff open loop: 0.22 J of 3.61 J
+#: potential, the landing's loss already under way at the crossing).
+BEFORE_LANDING_S = 0.01
+
+#: How long after the torso passes upright what the landing left is read (s): the impact is over by then.
+AFTER_LANDING_S = 0.015
+
+
+def _energies(outcome: RunOutcome, model: mujoco.MjModel) -> tuple[FloatArray, FloatArray]:
+    """(time (s), mechanical energy above the first sample's (J)) from the logged configurations, in the
+    run's simulated ``model``."""
     log = outcome.result.log
-    model = build_models(outcome.result.scenario)[0].model
     model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
     data = mujoco.MjData(model)
     qpos, time_s = log["qpos"], log["time_s"]
@@ -69,31 +78,35 @@ def _energies(outcome: RunOutcome) -> tuple[FloatArray, FloatArray]:
     return time_s[1:-1], energy - energy[0]
 
 
-def _inertia_about_com(model: mujoco.MjModel, qpos: FloatArray, direction_deg: float) -> tuple[float, float]:
-    """(I (kg·m²), m (kg)): the whole body's moment of inertia about its CoM for the horizontal axis across
-    ``direction_deg`` (the axis it rocks about under a push that way), and its mass, in configuration ``qpos``:
-    I = uᵀ·Σᵢ (Rᵢ Iᵢ Rᵢᵀ + mᵢ (|rᵢ|² E − rᵢ rᵢᵀ))·u, rᵢ from the CoM to body i's."""
+def _inertia_about_com(model: mujoco.MjModel, qpos: FloatArray, direction_deg: float) -> float:
+    """The robot's moment of inertia about its CoM (kg·m²) for the horizontal axis u across ``direction_deg``
+    (the axis it rocks about under a push that way, exact for a push square to the feet's edge), in configuration
+    ``qpos``: I = uᵀ·Σᵢ (Rᵢ Iᵢ Rᵢᵀ + mᵢ (|rᵢ|² E − rᵢ rᵢᵀ))·u over the robot's bodies (its floating base's
+    subtree, not a ball beside it), rᵢ from the robot's CoM to body i's."""
     data = mujoco.MjData(model)
     data.qpos[:] = qpos
     mujoco.mj_forward(model, data)
-    com = data.subtree_com[0]
+    root = int(model.jnt_bodyid[0])  # the robot's floating base comes first (a ball is added after it)
+    com = data.subtree_com[root]
     inertia = np.zeros((3, 3))
-    for body in range(1, model.nbody):
+    for body in np.flatnonzero(model.body_rootid == root):
         rotation, offset = data.ximat[body].reshape(3, 3), data.xipos[body] - com
         inertia += (rotation @ np.diag(model.body_inertia[body]) @ rotation.T
                     + model.body_mass[body] * (offset @ offset * np.eye(3) - np.outer(offset, offset)))
     angle = math.radians(direction_deg)
     axis = np.array([-math.sin(angle), math.cos(angle), 0.0])
-    return float(axis @ inertia @ axis), float(model.body_mass[1:].sum())
+    return float(axis @ inertia @ axis)
 
 
 def rebound_energy(outcome: RunOutcome) -> str:
     """The rocking's energy: above standing at its first turn, what the landing on the other edge took, and
     what tipping over that edge costs from standing, m·g·(√(z² + d²) − z), d from the CoM to that edge; and what
     a rigid body landing there without a bounce keeps of what it brings (:func:`inelastic_landing_share`, the
-    energy 10 ms before the torso passes upright), so whether any landing of a rigid posture could stop it."""
+    energy :data:`BEFORE_LANDING_S` before the torso passes upright), so whether any landing of a rigid posture
+    could stop it."""
     log, scenario, info = outcome.result.log, outcome.result.scenario, outcome.result.info
-    time_s, energy = _energies(outcome)
+    model = build_models(scenario)[0].model
+    time_s, energy = _energies(outcome, model)
     after = _after_onset(outcome)
     pitch = (log["torso_pitch_true_rad"] - log["torso_pitch_true_rad"][after.start])[1:-1]
     start = max(after.start - 1, 0)
@@ -101,7 +114,7 @@ def rebound_energy(outcome: RunOutcome) -> str:
     first = start + min(int(np.argmax(window)), int(np.argmin(window)))
     sign = np.sign(pitch[first])
     landing = first + int(np.argmax(np.sign(pitch[first:]) != sign))
-    settled = min(landing + int(round(0.015 / scenario.control_dt_s)), len(energy) - 1)  # 15 ms after landing
+    settled = min(landing + int(round(AFTER_LANDING_S / scenario.control_dt_s)), len(energy) - 1)
     body = scenario.push.body if scenario.push is not None else scenario.ball.body
     geometry = _geometry(scenario.robot, body)
     away = scenario.disturbance_direction_deg + (180.0 if sign > 0 else 0.0)
@@ -110,10 +123,10 @@ def rebound_energy(outcome: RunOutcome) -> str:
     lost = energy[first] - energy[settled]
     way_back = (f"the way back and the landing on its soles took {lost:.2f} J" if lost >= 0.0 else
                 f"on the way back its motors added {-lost:.2f} J")
-    before = max(landing - int(round(0.01 / scenario.control_dt_s)), first)
-    inertia, mass = _inertia_about_com(build_models(scenario)[0].model, log["qpos"][before + 1],
-                                       scenario.disturbance_direction_deg)
-    share = inelastic_landing_share(inertia, mass, z, geometry.reach_m(away + 180.0), d)
+    before = max(landing - int(round(BEFORE_LANDING_S / scenario.control_dt_s)), first)
+    # energy[i] is the configuration qpos[i + 1]'s (central differences)
+    inertia = _inertia_about_com(model, log["qpos"][before + 1], scenario.disturbance_direction_deg)
+    share = inelastic_landing_share(inertia, info.mass_kg, z, geometry.reach_m(away + 180.0), d)
     story = (f"at its first turn it had {energy[first]:.2f} J above standing; {way_back} and left "
              f"{energy[settled]:.2f} J, against the {barrier:.2f} J that tips it over the other edge, "
              f"{100 * d:.0f} cm from the CoM; a rigid body landing there without a bounce keeps "
