@@ -30,14 +30,19 @@ def test_the_stiff_open_loop_rocks_onto_its_toes_and_keeps_too_much_energy_for_i
     assert left > barrier > 1.0  # what the heel impact left is more than tipping over the heel costs
     share, brought, kept = (float(x) for x in re.search(
         r"keeps (\d+) % of the ([\d.]+) J it brings, ([\d.]+) J", story).groups())
-    # The share from COMAN's inertia about its CoM in pitch as MuJoCo's composite inertias give it (cinert, at the
-    # standing pose), the toe 13 cm ahead of the CoM and the heel 7 cm behind it, 0.49 m below it.
+    # The share from COMAN's inertia about its CoM in pitch, summed body by body (Steiner) in the run's first,
+    # standing configuration, the toe 13 cm ahead of the CoM and the heel 7 cm behind it, 0.49 m below it.
     model = build_models(outcome.result.scenario)[0].model
     data = mujoco.MjData(model)
+    data.qpos[:] = outcome.result.log["qpos"][0]
     mujoco.mj_forward(model, data)
-    robot = np.flatnonzero(model.body_rootid == model.jnt_bodyid[0])
+    pitch_inertia = 0.0
+    for body in range(1, model.nbody):  # the rotated principal inertia's yy, and m·(x² + z²) from the CoM
+        rotation, offset = data.ximat[body].reshape(3, 3), data.xipos[body] - data.subtree_com[1]
+        pitch_inertia += float((rotation @ np.diag(model.body_inertia[body]) @ rotation.T)[1, 1]
+                               + model.body_mass[body] * (offset[0] ** 2 + offset[2] ** 2))
     info = outcome.result.info
-    expected = inelastic_landing_share(float(data.cinert[robot, 1].sum()), info.mass_kg, info.com_height_m, 0.13, 0.07)
+    expected = inelastic_landing_share(pitch_inertia, info.mass_kg, info.com_height_m, 0.13, 0.07)
     assert abs(share - 100 * expected) < 0.6 and abs(kept - expected * brought) < 0.02
     # The simulated landing is no bouncier than a rigid body's plastic impact (what it left is at most what that
     # keeps, 3.13 J against 3.18 J measured), and even that keeps more than the heels' barrier: no contact model

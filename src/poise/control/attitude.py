@@ -145,9 +145,9 @@ class AttitudeParams:
 #: A torso plan (τ = 0.1 s, 0.1 rad anti-windup) and a 10 rad/s² acceleration bound: the roll loops'
 #: (:data:`ATTITUDE_ROLL`, :data:`poise.control.integrated.INTEGRATED_ROLL`, each returning as a free
 #: body; I's and NI's with a plan of 1 s) and, with the seed's first-order reference
-#: (:data:`FIRST_ORDER_ATTITUDE`), I's and NI's pitch loop's. Measured: the free-body reference in roll without this plan and bound let the Unitree G1's
-#: heavy trunk roll with a push at the neck and carry the CoM sideways (capacity 0.72 of the standing
-#: posture's); the first-order reference with them held it (1.05).
+#: (:data:`FIRST_ORDER_ATTITUDE`), I's and NI's pitch loop's. Measured: the free-body reference in roll
+#: without this plan and bound let the Unitree G1's heavy trunk roll with a push at the neck and carry the
+#: CoM sideways (capacity 0.72 of the standing posture's); the first-order reference with them held it (1.05).
 TRUNK_PLAN = AttitudeParams(max_acceleration_rad_s2=10.0, reference_time_constant_s=0.1, max_lead_rad=0.1)
 
 #: :data:`TRUNK_PLAN` with the seed's first-order reference (α = 0.995): with a faster disturbance estimate,
@@ -201,7 +201,8 @@ FIRST_ORDER_ATTITUDE = replace(TRUNK_PLAN, return_time_s=None, alpha=0.995)
 #: (``edge_release_time_s``, :data:`poise.control.integrated.INTEGRATED_PITCH`); in this loop that easing (0.1 s)
 #: fell under 200 N forward at the G1's pelvis, which the standing posture stands, and settled 47 of COMAN's 104
 #: half-sine pushes later than the standing posture (45 held), so this loop held (measured 2026-12-22; it eases in
-#: 0.2 s since 2026-12-25, below; on that day's code 0.1 s stood the G1's 200 N, its trunk at 43.8°). For this
+#: 0.2 s since 2026-12-25, below; on that day's code 0.1 s stood the G1's 200 N, its trunk at 43.8°).
+#: For this
 #: loop the single-support release left COMAN's, the G1's and the stiff no-harm grids' outcomes and settling
 #: counts, and every study's outcomes, as they were.
 #:
@@ -251,10 +252,11 @@ FIRST_ORDER_ATTITUDE = replace(TRUNK_PLAN, return_time_s=None, alpha=0.995)
 #: sat at the toes, the trunk rebounded forward, and braking it at the 20 rad/s² bound let it reach 33° and carry
 #: the CoM over the toes; eased in 0.2 s it stands (the trunk at 42°, the CoM settled in 1.84 s). Lab grids (the
 #: open loop and this loop on the three no-harm grids and both edge studies): no new harm (the 370 N one gone;
-#: the G1's 360 N to the right at the pelvis, a roll case, remains), later than the standing posture 0 of COMAN's 104 and 2 of the G1's 54 as before, 4 of the stiff
-#: joints' 39 (6), grid capacity with stiff joints forward at the neck 120 → 150 N. Eased in 0.1 s it stood
-#: 370 N too, but the trunk reached 43.8° (the fall limit is 45°) under 200 N forward at the G1's pelvis (25.5°
-#: with 0.2 s); 0.3 s stands both (40° and 35°). With stiff joints, under the paper's push, it still falls.
+#: the G1's 360 N to the right at the pelvis, a roll case, remains), later than the standing posture 0 of
+#: COMAN's 104 and 2 of the G1's 54 as before, 4 of the stiff joints' 39 (6), grid capacity with stiff joints
+#: forward at the neck 120 → 150 N. Eased in 0.1 s it stood 370 N too, but the trunk reached 43.8° (the fall
+#: limit is 45°) under 200 N forward at the G1's pelvis (25.5° with 0.2 s); 0.3 s stands both (40° and 35°).
+#: With stiff joints, under the paper's push, it still falls.
 ATTITUDE_PITCH = replace(AttitudeParams(), from_soles=True, return_time_s=0.2, zmp_bound=True,
                          input_disturbance_release_hz=1.0, edge_release_time_s=0.2)
 ATTITUDE_ROLL = replace(TRUNK_PLAN, from_soles=True, feed_forward=False, input_disturbance_hz=None, return_time_s=0.1)

@@ -81,18 +81,14 @@ def _energies(outcome: RunOutcome, model: mujoco.MjModel) -> tuple[FloatArray, F
 def _inertia_about_com(model: mujoco.MjModel, qpos: FloatArray, direction_deg: float) -> float:
     """The robot's moment of inertia about its CoM (kg·m²) for the horizontal axis u across ``direction_deg``
     (the axis it rocks about under a push that way, exact for a push square to the feet's edge), in configuration
-    ``qpos``: I = uᵀ·Σᵢ (Rᵢ Iᵢ Rᵢᵀ + mᵢ (|rᵢ|² E − rᵢ rᵢᵀ))·u over the robot's bodies (its floating base's
-    subtree, not a ball beside it), rᵢ from the robot's CoM to body i's."""
+    ``qpos``: uᵀ·I·u, I the sum of MuJoCo's composite inertias (``cinert``, each about its tree's CoM) over the
+    robot's bodies (its floating base's subtree, not a ball beside it)."""
     data = mujoco.MjData(model)
     data.qpos[:] = qpos
     mujoco.mj_forward(model, data)
     root = int(model.jnt_bodyid[0])  # the robot's floating base comes first (a ball is added after it)
-    com = data.subtree_com[root]
-    inertia = np.zeros((3, 3))
-    for body in np.flatnonzero(model.body_rootid == root):
-        rotation, offset = data.ximat[body].reshape(3, 3), data.xipos[body] - com
-        inertia += (rotation @ np.diag(model.body_inertia[body]) @ rotation.T
-                    + model.body_mass[body] * (offset @ offset * np.eye(3) - np.outer(offset, offset)))
+    xx, yy, zz, xy, xz, yz = data.cinert[model.body_rootid == root, :6].sum(axis=0)
+    inertia = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
     angle = math.radians(direction_deg)
     axis = np.array([-math.sin(angle), math.cos(angle), 0.0])
     return float(axis @ inertia @ axis)
